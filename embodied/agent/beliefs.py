@@ -1,0 +1,129 @@
+"""What the robot believes about its world, and the cost map it plans on.
+
+Beliefs differ from truth on purpose: fog hides cells until they come within the
+sensing radius, ice may be unmodelled, an aversive memory or a fear field may be
+carried over, per-tick jitter blurs chosen cells, and the risk weight moves with
+threat cues. ``cost_map`` turns the beliefs into the per-cell cost the planner
+uses: one unit of time, plus energy, risk, memory and uncertainty terms.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..arena import BLOCKING, KINDS, ArenaSpec
+from .config import AgentConfig
+
+Cell = tuple[int, int]
+TIME_COST = 1.0  # cost of one tick [cost units]; energy is in units of one nominal move
+
+
+class Beliefs:
+    """Belief layers of one agent for one episode."""
+
+    def __init__(self, spec: ArenaSpec, cfg: AgentConfig) -> None:
+        self.spec, self.cfg = spec, cfg
+        shape = spec.shape
+        self.radius = cfg.sensing_radius or 1
+        self.known = ~spec.fog.copy()
+        self.truth_kinds = spec.kinds
+        self.blocked = np.isin(spec.kinds, BLOCKING) & self.known
+        self.ice = spec.kinds == KINDS["ice"]
+        self.mirage = spec.kinds == KINDS["mirage"]
+        self.energy = np.ones(shape)
+        self.risk = np.zeros(shape)
+        self._prior_risk = spec.belief.get("belief_risk")
+        self.memory = spec.belief.get("memory", np.zeros(shape)).astype(float).copy()
+        self.fear = spec.belief.get("fear")
+        self.noise = np.ones(shape)
+        self.recency = np.zeros(shape)
+        self.last_seen = np.where(self.known, 0, -1)
+        self.energy_scale = {"ice": 1.0}          # online identification (governor)
+        self.mirage_scale = 1.0                    # online calibration of the lure (governor)
+        self.uncertainty_scale = 1.0               # online calibration of fog cost (governor)
+        self.uncertainty_credit = 0.0              # information-gain bonus (governor)
+        self.mirage_visited: set[Cell] = set()
+        self.risk_extra = 0.0                      # state-coupled weight above the base
+        self.hunger = 0.0
+        self._set_known(self.known)
+
+    def _set_known(self, mask: np.ndarray) -> None:
+        spec = self.spec
+        self.energy[mask] = spec.truth["energy"][mask]
+        if self.cfg.unmodelled_terrain:
+            self.energy[mask & self.ice] = 1.0
+        src = self._prior_risk if self._prior_risk is not None else spec.truth["risk"]
+        self.risk[mask] = src[mask]
+        self.blocked |= mask & np.isin(spec.kinds, BLOCKING)
+
+    def observe(self, pos: Cell, tick: int) -> list[Cell]:
+        """Reveal cells within the sensing radius; return the newly seen ones."""
+        r = self.radius
+        h, w = self.spec.shape
+        r0, r1, c0, c1 = max(0, pos[0] - r), min(h, pos[0] + r + 1), max(0, pos[1] - r), min(w, pos[1] + r + 1)
+        window = np.zeros(self.known.shape, dtype=bool)
+        window[r0:r1, c0:c1] = True
+        new = window & ~self.known
+        if new.any():
+            self.known |= new
+            self._set_known(new)
+        self.last_seen[window] = tick
+        return [tuple(int(v) for v in rc) for rc in np.argwhere(new)]
+
+    def unknown_count(self) -> int:
+        return int((~self.known).sum())
+
+    def frontier_mask(self) -> np.ndarray:
+        """Known free cells next to an unknown cell."""
+        unk = ~self.known
+        grown = unk.copy()
+        grown[1:, :] |= unk[:-1, :]
+        grown[:-1, :] |= unk[1:, :]
+        grown[:, 1:] |= unk[:, :-1]
+        grown[:, :-1] |= unk[:, 1:]
+        return grown & self.known & ~self.blocked
+
+    def risk_weight(self) -> float:
+        return self.cfg.risk_weight + self.risk_extra
+
+    def cost_map(self, pos: Cell, risk_weight: float | None = None,
+                 memory_weight: float | None = None, soft: bool = True,
+                 horizon: int | None = None) -> np.ndarray:
+        """Per-cell planning cost [cost units per cell entered].
+
+        Args:
+            pos: robot cell (for the planning horizon).
+            risk_weight: override of the current risk weight.
+            memory_weight: override of the memory weight (0: the memory-free view).
+            soft: include jitter and recency terms.
+            horizon: forget soft costs beyond this Chebyshev radius (None: keep all).
+        """
+        cfg = self.cfg
+        rw = self.risk_weight() if risk_weight is None else risk_weight
+        mw = cfg.memory_weight if memory_weight is None else memory_weight
+        energy = self.energy
+        if self.energy_scale["ice"] != 1.0:
+            energy = np.where(self.ice & self.known, energy * self.energy_scale["ice"], energy)
+        risk = self.risk
+        if horizon is not None:
+            h = horizon
+            rows, cols = np.indices(self.known.shape)
+            far = np.maximum(abs(rows - pos[0]), abs(cols - pos[1])) > h
+            energy = np.where(far, 1.0, energy)
+            risk = np.where(far, 0.0, risk)
+        cost = TIME_COST + energy + rw * risk
+        if mw and self.memory.any():
+            cost = cost + mw * self.memory
+        if cfg.uncertainty_penalty:
+            pen = max(0.0, cfg.uncertainty_penalty * self.uncertainty_scale - self.uncertainty_credit)
+            cost = cost + pen * ~self.known
+        if soft:
+            cost = cost * self.noise + self.recency
+        return np.where(self.blocked, np.inf, cost)
+
+    def mirage_lures(self) -> list[tuple[Cell, float]]:
+        """Unvisited mirage cells and the value the agent expects to find there."""
+        value = self.cfg.mirage_value * self.mirage_scale
+        if value <= 0:
+            return []
+        cells = np.argwhere(self.mirage & self.known)
+        return [((int(r), int(c)), value) for r, c in cells if (int(r), int(c)) not in self.mirage_visited]

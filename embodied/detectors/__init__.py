@@ -1,0 +1,37 @@
+"""Online detectors, one per behaviour, reading trace records only."""
+from __future__ import annotations
+
+from typing import Any
+
+from .base import Detector
+from .beliefs import BeliefIncoherence, MetricMismatch, Phobia
+from .dithering import CorridorThrashing, FlipFlop, MyopicPingPong, PolicyOscillation, TieBreakThrash
+from .planning import OptimalityCompulsion, PlanChurn
+from .progress import FutileSearch, Perseveration
+from .stalling import ExplorationParalysis, Hypervigilance, Paralysis
+
+DETECTORS: dict[str, type[Detector]] = {cls.name: cls for cls in (
+    FlipFlop, PlanChurn, Perseveration, Paralysis, Hypervigilance, FutileSearch, BeliefIncoherence,
+    TieBreakThrash, CorridorThrashing, OptimalityCompulsion, MetricMismatch, PolicyOscillation,
+    MyopicPingPong, ExplorationParalysis, Phobia)}
+BEHAVIOURS = tuple(DETECTORS)
+#: Detectors of indecision; phobic avoidance must trip none of them.
+DITHERING = ("flip_flop", "plan_churn", "perseveration", "paralysis", "hypervigilance", "futile_search",
+             "tie_break_thrash", "corridor_thrashing", "optimality_compulsion", "myopic_ping_pong")
+
+
+class DetectorBank:
+    """One detector of each behaviour, fed the same records."""
+
+    def __init__(self, overrides: dict[str, dict[str, Any]] | None = None) -> None:
+        overrides = overrides or {}
+        self.detectors = {name: cls(**overrides.get(name, {})) for name, cls in DETECTORS.items()}
+
+    def update(self, rec: dict[str, Any]) -> dict[str, bool]:
+        return {name: det.update(rec) for name, det in self.detectors.items()}
+
+    def report(self) -> dict[str, dict[str, Any]]:
+        return {name: {"fired": det.fired, "events": det.events} for name, det in self.detectors.items()}
+
+
+__all__ = ["DETECTORS", "BEHAVIOURS", "DITHERING", "DetectorBank", "Detector"]

@@ -1,0 +1,102 @@
+"""Detectors of a split between beliefs or between belief and reality: belief incoherence,
+metric mismatch, phobic avoidance."""
+from __future__ import annotations
+
+import dataclasses
+
+from .base import Detector, longest_run
+
+
+@dataclasses.dataclass
+class BeliefIncoherence(Detector):
+    """Local and global planners persistently recommend different first steps.
+
+    Fires when over ``window`` ticks the mismatch rate is at least ``min_rate``,
+    the longest mismatch run is at least ``min_run``, and the rationale gap (how
+    much worse the global view scores the local choice) reaches ``min_gap``.
+    """
+
+    name = "belief_incoherence"
+    window: int = 10
+    min_rate: float = 0.5
+    min_run: int = 3
+    min_gap: float = 0.5
+
+    def check(self, rec):
+        recs = [r for r in self.buffer if r["local_first"] is not None and r["global_first"] is not None]
+        if len(recs) < self.window // 2:
+            return None
+        mism = [r["local_first"] != r["global_first"] for r in recs]
+        rate, run = sum(mism) / len(recs), longest_run(mism)
+        gaps = [r["rationale_gap"] for r in recs if r["rationale_gap"] is not None]
+        gap = max(gaps) if gaps else 0.0
+        if rate >= self.min_rate and run >= self.min_run and gap >= self.min_gap:
+            return {"mismatch_rate": round(rate, 3), "longest_run": run, "rationale_gap": round(gap, 3)}
+        return None
+
+
+@dataclasses.dataclass
+class MetricMismatch(Detector):
+    """Realized / predicted energy per move at least ``1 + epsilon`` for ``persist`` moves in a row."""
+
+    name = "metric_mismatch"
+    window: int = 1
+    epsilon: float = 0.15
+    persist: int = 3
+
+    def reset(self) -> None:
+        super().reset()
+        self._run = []
+
+    def min_records(self) -> int:
+        return 1
+
+    def check(self, rec):
+        if not rec["moved"] or rec["pred_energy"] <= 0:
+            return None if not self._run else self._verdict()
+        rho = rec["energy"] / rec["pred_energy"]
+        if rho >= 1 + self.epsilon:
+            self._run.append(rho)
+        else:
+            self._run = []
+        return self._verdict()
+
+    def _verdict(self):
+        if len(self._run) >= self.persist:
+            return {"rho_energy": round(sum(self._run) / len(self._run), 3), "moves": len(self._run)}
+        return None
+
+
+@dataclasses.dataclass
+class Phobia(Detector):
+    """Durable avoidance: the memory-weighted first step differs from the memory-free one
+    on ``min_ticks`` ticks in a row while the chosen plan is at least ``min_inflation``
+    longer than the memory-free plan."""
+
+    name = "phobia"
+    window: int = 1
+    min_ticks: int = 4
+    min_inflation: float = 0.2
+
+    def reset(self) -> None:
+        super().reset()
+        self._run = 0
+        self._infl = 0.0
+
+    def min_records(self) -> int:
+        return 1
+
+    def check(self, rec):
+        mf, ln = rec["memfree_first"], rec["memfree_len"]
+        if mf is None or not ln or rec["plan_len"] is None:
+            self._run = 0
+            return None
+        infl = (rec["plan_len"] - ln) / ln
+        if rec["first"] is not None and rec["first"] != mf and infl >= self.min_inflation:
+            self._run += 1
+            self._infl = max(self._infl, infl)
+        else:
+            self._run = 0
+        if self._run >= self.min_ticks:
+            return {"mismatch_ticks": self._run, "detour_inflation": round(self._infl, 3)}
+        return None

@@ -1,0 +1,65 @@
+"""Detectors of motion without progress: perseveration loops and futile search."""
+from __future__ import annotations
+
+import dataclasses
+
+from .base import Detector
+
+
+@dataclasses.dataclass
+class Perseveration(Detector):
+    """A short positional cycle (period 2..``max_period``) repeated ``min_cycles`` times
+    with at most ``max_progress`` cells of progress; positions are compared to each
+    other only, never to fixed coordinates."""
+
+    name = "perseveration"
+    window: int = 16
+    max_period: int = 3
+    min_cycles: int = 2
+    max_progress: float = 1.0
+
+    def check(self, rec):
+        pos = [tuple(r["pos"]) for r in self.buffer if r["moved"]]
+        for p in range(2, self.max_period + 1):
+            n = p * (self.min_cycles + 1)
+            if len(pos) < n:
+                continue
+            tail = pos[-n:]
+            if len(set(tail)) >= 2 and all(tail[i] == tail[i - p] for i in range(p, n)):
+                revisit = 1 - len(set(pos)) / len(pos)
+                prog = self.progress()
+                if prog <= self.max_progress:
+                    return {"period": p, "cycles": n // p, "revisit_ratio": round(revisit, 3), "progress": prog}
+        return None
+
+
+@dataclasses.dataclass
+class FutileSearch(Detector):
+    """Moving a lot without getting closer: low progress, high meander, energy not matched by progress.
+
+    Fires when over ``window`` ticks the robot moved on at least half of them, made
+    at most ``max_progress`` cells of progress, turned at least ``min_turns_per_m``
+    times per metre, and the energy gap (energy spent minus the nominal energy of
+    the progress made) exceeds ``min_energy_gap``.
+    """
+
+    name = "futile_search"
+    window: int = 16
+    max_progress: float = 3.0
+    min_turns_per_m: float = 0.8
+    min_energy_gap: float = 4.0
+    cell_size: float = 0.5
+
+    def check(self, rec):
+        recs = list(self.buffer)
+        moves = sum(r["moved"] for r in recs)
+        if moves < len(recs) / 2:
+            return None
+        prog = self.progress()
+        metres = moves * self.cell_size
+        turns = sum(r["turned"] for r in recs)
+        energy = sum(r["energy"] for r in recs)
+        gap = energy - max(prog, 0.0)
+        if prog <= self.max_progress and turns / metres >= self.min_turns_per_m and gap >= self.min_energy_gap:
+            return {"progress": prog, "turns_per_m": round(turns / metres, 3), "energy_gap": round(gap, 3)}
+        return None

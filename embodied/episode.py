@@ -1,0 +1,129 @@
+"""The tick loop of one grid episode, and its oracle.
+
+observe -> decide (agent + governor) -> execute (grid) -> record -> detectors.
+The oracle is the default agent on the truth map (no belief priors, no scripts,
+no knobs); for arenas with fog it keeps the fog and the agent's sensing radius
+(the plain agent with the same sensing).
+"""
+from __future__ import annotations
+
+import dataclasses
+from collections import deque
+from typing import Any
+
+import numpy as np
+
+from .agent import Agent, AgentConfig
+from .arena import ArenaSpec
+from .detectors import DetectorBank
+from .energy import EnergyModel
+from .executors import GridExecutor
+from .geometry import DELTAS, directions, turn_ticks
+from .governor import Governor
+from .summary import path_length, summarize, true_cost_of
+from .trace import make_record
+
+Cell = tuple[int, int]
+
+
+def distance_map(spec: ArenaSpec, connectivity: int = 4) -> np.ndarray:
+    """True shortest distance to the nearest goal in moves (inf where unreachable)."""
+    h, w = spec.shape
+    dist = np.full((h, w), np.inf)
+    passable = spec.passable()
+    queue = deque()
+    for g in spec.goals:
+        dist[g] = 0
+        queue.append(g)
+    dirs = directions(connectivity)
+    while queue:
+        c = queue.popleft()
+        for d in dirs:
+            dr, dc = DELTAS[d]
+            n = (c[0] + dr, c[1] + dc)
+            if 0 <= n[0] < h and 0 <= n[1] < w and passable[n] and dist[n] == np.inf:
+                dist[n] = dist[c] + 1
+                queue.append(n)
+    return dist
+
+
+@dataclasses.dataclass
+class Episode:
+    """A finished episode: its trace records and summary."""
+
+    records: list[dict[str, Any]]
+    summary: dict[str, Any]
+
+
+def _predicted_ticks(cells: tuple, heading: int | None) -> float:
+    ticks, h = 0, heading
+    for a, b in zip(cells, cells[1:]):
+        d = DELTAS.index((b[0] - a[0], b[1] - a[1]))
+        ticks += 1 + turn_ticks(h, d)
+        h = d
+    return float(ticks)
+
+
+def oracle_spec(spec: ArenaSpec) -> ArenaSpec:
+    """The truth map as the oracle plans on it: no belief priors, no perturbation scripts."""
+    return spec.copy(belief={}, perturbations=[])
+
+
+def oracle_config(cfg: AgentConfig) -> AgentConfig:
+    """The default agent with the same connectivity, sensing and time limit."""
+    return AgentConfig(connectivity=cfg.connectivity, sensing_radius=cfg.sensing_radius, max_ticks=cfg.max_ticks)
+
+
+def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Governor | None = None,
+                seed: int = 0, oracle: dict[str, Any] | bool = True,
+                energy: EnergyModel | None = None) -> Episode:
+    """Run one grid episode.
+
+    Args:
+        spec: the arena.
+        cfg: agent settings and knobs (default agent if None).
+        governor: escape levers, or None for the naive agent.
+        seed: seed of the episode's generator (jitter).
+        oracle: True to run the oracle for regret, False for none, or a
+            precomputed oracle dict (``true_cost``, ``path_length``).
+        energy: energy model (defaults).
+    """
+    cfg = cfg or AgentConfig()
+    rng = np.random.default_rng(seed)
+    executor = GridExecutor(spec, energy)
+    agent = Agent(spec, cfg, governor, rng, energy)
+    dist = distance_map(spec, cfg.connectivity)
+    bank = DetectorBank()
+    records: list[dict[str, Any]] = []
+    if not np.isfinite(dist[spec.start]):
+        summary = {"reached_goal": False, "infeasible": "no path from the start to any goal",
+                   "ticks": 0, "regret": None, "detectors": bank.report()}
+        return Episode(records, summary)
+    if oracle is True:
+        ora = run_episode(oracle_spec(spec), oracle_config(cfg), None, seed, oracle=False, energy=energy)
+        oracle = {"true_cost": ora.summary["true_cost"], "path_length": ora.summary["extra"]["path_length"],
+                  "reached_goal": ora.summary["reached_goal"]}
+    elif oracle is False:
+        oracle = None
+    new_cells = agent.beliefs.observe(agent.pos, 0)
+    reached = agent.pos in agent.goals
+    predicted_ticks = None
+    for t in range(cfg.max_ticks):
+        if reached:
+            break
+        decision = agent.decide(t, new_cells, float(dist[agent.pos]))
+        if predicted_ticks is None and decision.ctx.proposal is not None:
+            predicted_ticks = _predicted_ticks(decision.ctx.proposal.plan.cells, agent.heading)
+        result = executor.apply(decision.direction)
+        agent.after_step(decision, result.pos, result.heading, result.moved, result.energy)
+        new_cells = agent.beliefs.observe(agent.pos, t + 1)
+        rec = make_record(t, decision, result, agent, float(dist[result.pos]), len(new_cells))
+        records.append(rec)
+        bank.update(rec)
+        reached = result.pos in agent.goals
+    calls = agent.planner.calls + sum(p.calls for p in agent._lure_planners.values())
+    summary = summarize(records, reached, bank.report(), oracle, predicted_ticks, calls, spec.cell_size)
+    return Episode(records, summary)
+
+
+__all__ = ["run_episode", "Episode", "distance_map", "oracle_spec", "oracle_config", "path_length", "true_cost_of"]

@@ -1,0 +1,66 @@
+"""The grid executor: kinematic, fast, one action per tick on the truth map.
+
+The robot is a differential drive on a grid. Each tick it either turns in place
+(at most 90 degrees) or moves one cell along its heading; a move into a rock or a
+social cell is a bump (no motion, the start-up energy is spent). Energy follows
+``EnergyModel`` with the truth energy factor of the cell entered, so ice costs
+more than a planner that does not know it predicts.
+"""
+from __future__ import annotations
+
+import dataclasses
+
+from ..arena import ArenaSpec
+from ..energy import EnergyModel
+from ..geometry import DELTAS, rotate_toward, step_length, turn_amount
+
+Cell = tuple[int, int]
+
+
+@dataclasses.dataclass
+class StepResult:
+    """What one tick did."""
+
+    pos: Cell
+    heading: int
+    moved: bool
+    turned: float          # quarter turns made this tick
+    energy: float          # [nominal-move units]
+    bumped: bool
+    risk: float            # true risk of the cell entered (0 if no move)
+
+
+class GridExecutor:
+    """Kinematic executor on an arena's truth layers."""
+
+    def __init__(self, spec: ArenaSpec, energy: EnergyModel | None = None) -> None:
+        self.spec = spec
+        self.energy_model = energy or EnergyModel()
+        self.passable = spec.passable()
+        self.reset()
+
+    def reset(self) -> None:
+        self.pos: Cell = self.spec.start
+        self.heading: int = self.spec.start_heading
+        self.moving = False
+
+    def apply(self, direction: int | None) -> StepResult:
+        """Execute one tick: idle (None), turn toward ``direction``, or move along it."""
+        em = self.energy_model
+        if direction is None:
+            self.moving = False
+            return StepResult(self.pos, self.heading, False, 0.0, em.idle, False, 0.0)
+        if direction != self.heading:
+            new = rotate_toward(self.heading, direction)
+            quarter = turn_amount(self.heading, new) / 2
+            self.heading, self.moving = new, False
+            return StepResult(self.pos, self.heading, False, quarter, em.turn_energy(quarter), False, 0.0)
+        dr, dc = DELTAS[direction]
+        target = (self.pos[0] + dr, self.pos[1] + dc)
+        h, w = self.spec.shape
+        if not (0 <= target[0] < h and 0 <= target[1] < w) or not self.passable[target]:
+            self.moving = False
+            return StepResult(self.pos, self.heading, False, 0.0, em.start, True, 0.0)
+        energy = em.move_energy(float(self.spec.truth["energy"][target]), step_length(direction), not self.moving)
+        self.pos, self.moving = target, True
+        return StepResult(self.pos, self.heading, True, 0.0, energy, False, float(self.spec.truth["risk"][target]))

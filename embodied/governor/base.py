@@ -1,0 +1,101 @@
+"""The lever interface and the decision context levers read and write.
+
+A lever is a small object with named parameters and up to five hooks, called by
+the agent in this order each tick:
+
+1. ``beliefs(agent, ctx)``: correct beliefs or weights before planning
+   (smoothing, identification, calibration, extinction).
+2. ``shape(ctx)``: adjust candidate scores (heading-change or reversal cost,
+   tabu, fusion of local and global views, veto zones).
+3. ``select(ctx)``: keep or replace the proposal (commit windows, margins,
+   overrides).
+4. ``gate(ctx)``: allow or refuse an idle tick (pause budget, minimum step).
+5. ``after(agent, ctx)``: update the lever's own state once the tick is done.
+
+Every change a lever makes is logged in ``ctx.reasons`` (auditable).
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, ClassVar
+
+from ..planning import Plan
+
+Cell = tuple[int, int]
+
+
+@dataclasses.dataclass
+class Candidate:
+    """One first-step option: its plan, its planner cost and its score after shaping."""
+
+    plan: Plan
+    score: float
+    local_score: float | None = None
+
+    @property
+    def first(self) -> Cell | None:
+        return self.plan.first
+
+    @property
+    def direction(self) -> int | None:
+        return self.plan.first_direction()
+
+
+@dataclasses.dataclass
+class Context:
+    """Everything a lever may read about the current tick, and the decision so far."""
+
+    tick: int
+    pos: Cell
+    heading: int | None
+    goal_dist: float
+    candidates: list[Candidate]
+    incumbent: Candidate | None
+    proposal: Candidate | None
+    new_cells: list[Cell]
+    stationary: int
+    last_move: int | None
+    near_tie: bool
+    idle: bool = False
+    idle_reason: str | None = None
+    idle_score: float | None = None
+    act_score: float | None = None
+    local_first: int | None = None
+    local_candidates: list[Candidate] | None = None
+    switched: bool = False
+    reasons: list[str] = dataclasses.field(default_factory=list)
+    detectors: dict[str, bool] = dataclasses.field(default_factory=dict)
+    agent: Any = None
+
+    def best(self) -> Candidate | None:
+        return min(self.candidates, key=lambda c: c.score) if self.candidates else None
+
+    def note(self, lever: "Lever", text: str) -> None:
+        self.reasons.append(f"{lever.name}: {text}")
+
+
+class Lever:
+    """Base class: a named escape lever with parameters; hooks default to no-ops."""
+
+    name: ClassVar[str] = "lever"
+
+    def params(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)} if dataclasses.is_dataclass(self) else {}
+
+    def reset(self) -> None:
+        """Clear per-episode state."""
+
+    def beliefs(self, agent: Any, ctx: Context) -> None:
+        pass
+
+    def shape(self, ctx: Context) -> None:
+        pass
+
+    def select(self, ctx: Context) -> None:
+        pass
+
+    def gate(self, ctx: Context) -> None:
+        pass
+
+    def after(self, agent: Any, ctx: Context) -> None:
+        pass

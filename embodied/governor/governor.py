@@ -1,0 +1,88 @@
+"""The governor: a named list of levers applied in a fixed order every tick.
+
+``GovernorConfig`` names which levers are on and their parameters;
+``Governor.default()`` is the hand-written governor that the taxonomy table
+calls "governed": every lever of the taxonomy at its default parameters.
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Any
+
+from .base import Context, Lever
+from .calibration import (Extinction, FrontierTieBreak, InformationGainBonus, LureCalibration,
+                          ProgressQuota, RegionIdentification, VisitPenalty)
+from .commitment import Commitment, HeadingChangeCost, ImprovementBudget, ReversalCost, TabuUndo
+from .fusion import Fusion, VetoZones
+from .idle import AntiIdleTax, MarginToStayIdle, MinimumStep, PauseBudget
+from .smoothing import CostEma, HysteresisBand, ObservationMemory, WeightEma
+
+#: Every lever by name, in the order the governor applies them.
+LEVERS: dict[str, type[Lever]] = {cls.name: cls for cls in (
+    CostEma, WeightEma, HysteresisBand, ObservationMemory, RegionIdentification, LureCalibration,
+    InformationGainBonus, Extinction, ProgressQuota,
+    HeadingChangeCost, ReversalCost, TabuUndo, VisitPenalty, FrontierTieBreak, Fusion, VetoZones,
+    Commitment, ImprovementBudget,
+    MarginToStayIdle, PauseBudget, MinimumStep, AntiIdleTax)}
+
+
+class Governor:
+    """Composes levers; the agent calls its hooks, and it logs every decision with its reason."""
+
+    def __init__(self, levers: list[Lever]) -> None:
+        order = list(LEVERS)
+        self.levers = sorted(levers, key=lambda lv: order.index(lv.name) if lv.name in order else len(order))
+
+    @classmethod
+    def default(cls) -> "Governor":
+        return cls([lever() for lever in LEVERS.values()])
+
+    @classmethod
+    def from_config(cls, config: dict[str, dict[str, Any]]) -> "Governor":
+        """Build from ``{lever_name: {param: value}}``; unknown names or params raise ValueError."""
+        if not isinstance(config, dict):
+            raise ValueError(f"governor: expected an object of levers, got {type(config).__name__}")
+        levers = []
+        for name, params in config.items():
+            if name not in LEVERS:
+                raise ValueError(f"governor.{name}: unknown lever (expected one of {', '.join(LEVERS)})")
+            if not isinstance(params, dict):
+                raise ValueError(f"governor.{name}: expected an object of parameters, got {params!r}")
+            fields = {f.name: f for f in dataclasses.fields(LEVERS[name]) if not f.name.startswith("_")}
+            for key, value in params.items():
+                if key not in fields:
+                    raise ValueError(f"governor.{name}.{key}: unknown parameter")
+                if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or value < 0:
+                    raise ValueError(f"governor.{name}.{key}: expected a non-negative number, got {value!r}")
+            levers.append(LEVERS[name](**params))
+        return cls(levers)
+
+    def config(self) -> dict[str, dict[str, Any]]:
+        return {lv.name: {k: v for k, v in lv.params().items() if not k.startswith("_")} for lv in self.levers}
+
+    def has(self, name: str) -> bool:
+        return any(lv.name == name for lv in self.levers)
+
+    def reset(self) -> None:
+        for lv in self.levers:
+            lv.reset()
+
+    def beliefs(self, agent, ctx: Context) -> None:
+        for lv in self.levers:
+            lv.beliefs(agent, ctx)
+
+    def shape(self, ctx: Context) -> None:
+        for lv in self.levers:
+            lv.shape(ctx)
+
+    def select(self, ctx: Context) -> None:
+        for lv in self.levers:
+            lv.select(ctx)
+
+    def gate(self, ctx: Context) -> None:
+        for lv in self.levers:
+            lv.gate(ctx)
+
+    def after(self, agent, ctx: Context) -> None:
+        for lv in self.levers:
+            lv.after(agent, ctx)

@@ -1,0 +1,213 @@
+"""A* over a grid cost map with explicit tie-break policies.
+
+Costs are per cell entered (``np.inf`` = impassable); a move costs the entered
+cell's cost times its length (1 or sqrt 2). The heuristic is the octile (8-conn)
+or Manhattan (4-conn) distance to the nearest goal times the cheapest cell cost,
+so it is admissible.
+
+Tie-break policies decide between open nodes of equal ``f`` and between equal-
+cost ways of reaching a node:
+
+* ``insertion``: first in, first out; the result depends on neighbour order and
+  on float round-off, the sensitive policy of the taxonomy.
+* ``canonical``: lexicographic on the cell, independent of insertion order.
+* ``heading``: fewest heading changes from the start heading (straight paths).
+"""
+from __future__ import annotations
+
+import dataclasses
+import heapq
+import math
+
+import numpy as np
+
+from ..geometry import DELTAS, directions, step_length, turn_amount
+
+Cell = tuple[int, int]
+TIE_BREAKS = ("insertion", "canonical", "heading")
+
+
+@dataclasses.dataclass(frozen=True)
+class Plan:
+    """A path and its predicted cost under the cost map it was planned on."""
+
+    cells: tuple[Cell, ...]
+    cost: float
+
+    @property
+    def first(self) -> Cell | None:
+        """The first cell to enter, or None if the plan is already at the goal."""
+        return self.cells[1] if len(self.cells) > 1 else None
+
+    def first_direction(self) -> int | None:
+        if len(self.cells) < 2:
+            return None
+        a, b = self.cells[0], self.cells[1]
+        return DELTAS.index((b[0] - a[0], b[1] - a[1]))
+
+    def directions(self) -> list[int]:
+        return [DELTAS.index((b[0] - a[0], b[1] - a[1])) for a, b in zip(self.cells, self.cells[1:])]
+
+
+class GridPlanner:
+    """A* on one grid shape and goal set; reuse it across ticks of an episode.
+
+    Args:
+        shape: (rows, cols) of the grid.
+        goals: goal cells; reaching any ends the search.
+        connectivity: 4 or 8.
+        tie_break: one of ``TIE_BREAKS``.
+    """
+
+    def __init__(self, shape: tuple[int, int], goals: list[Cell], connectivity: int = 4,
+                 tie_break: str = "heading") -> None:
+        if tie_break not in TIE_BREAKS:
+            raise ValueError(f"tie_break: expected one of {', '.join(TIE_BREAKS)}, got {tie_break!r}")
+        self.shape = shape
+        self.width = shape[1]
+        self.goals = list(goals)
+        self.connectivity = connectivity
+        self.tie_break = tie_break
+        self.dirs = directions(connectivity)
+        h, w = shape
+        self._neighbours: list[list[tuple[int, int, float]]] = []
+        for r in range(h):
+            for c in range(w):
+                nb = []
+                for d in self.dirs:
+                    dr, dc = DELTAS[d]
+                    rr, cc = r + dr, c + dc
+                    if 0 <= rr < h and 0 <= cc < w:
+                        nb.append((rr * w + cc, d, step_length(d)))
+                self._neighbours.append(nb)
+        rows, cols = np.indices(shape)
+        dist = np.full(shape, np.inf)
+        for gr, gc in self.goals:
+            dr, dc = np.abs(rows - gr), np.abs(cols - gc)
+            if connectivity == 8:
+                d = np.maximum(dr, dc) + (math.sqrt(2) - 1) * np.minimum(dr, dc)
+            else:
+                d = dr + dc
+            dist = np.minimum(dist, d)
+        self._goal_dist = dist.ravel().tolist()
+        self._goal_idx = {gr * w + gc for gr, gc in self.goals}
+        self.calls = 0
+        self.expansions = 0
+
+    def plan(self, cost: np.ndarray, start: Cell, heading: int | None = None,
+             costs_flat: list[float] | None = None, cmin: float | None = None) -> Plan | None:
+        """Cheapest path from ``start`` to the nearest goal, or None if unreachable."""
+        self.calls += 1
+        w = self.width
+        flat = costs_flat if costs_flat is not None else cost.ravel().tolist()
+        if cmin is None:
+            finite = cost[np.isfinite(cost)]
+            cmin = float(finite.min()) if finite.size else 1.0
+        hd = self._goal_dist
+        s = start[0] * w + start[1]
+        goal_idx = self._goal_idx
+        nbrs = self._neighbours
+        policy = self.tie_break
+        g = {s: 0.0}
+        turns = {s: 0}
+        head = {s: heading}
+        parent: dict[int, int] = {}
+        counter = 0
+        if policy == "canonical":
+            open_ = [(hd[s] * cmin, s, s)]
+        elif policy == "heading":
+            open_ = [(hd[s] * cmin, 0, 0, s)]
+        else:
+            open_ = [(hd[s] * cmin, 0, s)]
+        closed = set()
+        push, pop = heapq.heappush, heapq.heappop
+        expansions = 0
+        while open_:
+            node = pop(open_)[-1]
+            if node in closed:
+                continue
+            if node in goal_idx:
+                self.expansions += expansions
+                cells = [node]
+                while node in parent:
+                    node = parent[node]
+                    cells.append(node)
+                cells.reverse()
+                return Plan(tuple((i // w, i % w) for i in cells), g[cells[-1]])
+            closed.add(node)
+            expansions += 1
+            gn = g[node]
+            hn = head[node]
+            tn = turns[node]
+            for j, d, length in nbrs[node]:
+                cj = flat[j]
+                if cj == math.inf or j in closed:
+                    continue
+                gj = gn + cj * length
+                tj = tn + (0 if hn is None or hn == d else turn_amount(hn, d))
+                old = g.get(j)
+                if old is not None:
+                    if gj > old + 1e-12:
+                        continue
+                    if gj >= old - 1e-12 and (policy != "heading" or tj >= turns[j]):
+                        continue
+                g[j] = gj
+                turns[j] = tj
+                head[j] = d
+                parent[j] = node
+                f = gj + hd[j] * cmin
+                counter += 1
+                if policy == "canonical":
+                    push(open_, (f, j, j))
+                elif policy == "heading":
+                    push(open_, (f, tj, counter, j))
+                else:
+                    push(open_, (f, counter, j))
+        self.expansions += expansions
+        return None
+
+    def alternatives(self, cost: np.ndarray, start: Cell, heading: int | None = None) -> list[Plan]:
+        """The best plan through each passable first step, cheapest first.
+
+        Near-ties between first steps are visible here: ``plans[1].cost`` against
+        ``plans[0].cost``. Equal costs are ordered by the tie-break policy.
+        """
+        h, w = self.shape
+        flat = cost.ravel().tolist()
+        finite = cost[np.isfinite(cost)]
+        cmin = float(finite.min()) if finite.size else 1.0
+        if start in self.goals:
+            return [Plan((start,), 0.0)]
+        out: list[tuple[tuple, Plan]] = []
+        for rank, d in enumerate(self._first_step_order(heading)):
+            dr, dc = DELTAS[d]
+            n = (start[0] + dr, start[1] + dc)
+            if not (0 <= n[0] < h and 0 <= n[1] < w):
+                continue
+            cn = flat[n[0] * w + n[1]]
+            if cn == math.inf:
+                continue
+            sub = self.plan(cost, n, d, flat, cmin)
+            if sub is None:
+                continue
+            plan = Plan((start,) + sub.cells, cn * step_length(d) + sub.cost)
+            key = n if self.tie_break == "canonical" else rank
+            out.append(((round(plan.cost, 9), key), plan))
+        out.sort(key=lambda kp: kp[0])
+        return [p for _, p in out]
+
+    def _first_step_order(self, heading: int | None) -> list[int]:
+        if self.tie_break == "heading" and heading is not None:
+            return sorted(self.dirs, key=lambda d: (turn_amount(heading, d), d))
+        return list(self.dirs)
+
+
+def plan_cost(plan_cells: tuple[Cell, ...] | list[Cell], cost: np.ndarray) -> float:
+    """Cost of following ``plan_cells`` under ``cost`` (inf if it enters a blocked cell)."""
+    total = 0.0
+    for a, b in zip(plan_cells, plan_cells[1:]):
+        c = cost[b]
+        if not math.isfinite(c):
+            return math.inf
+        total += c * (math.sqrt(2.0) if a[0] != b[0] and a[1] != b[1] else 1.0)
+    return total

@@ -1,0 +1,112 @@
+"""Trace records: one JSON-serialisable dict per tick, and JSONL reading/writing.
+
+Fields (directions are names such as "N", "SE"; costs are in cost units):
+
+    t, pos, heading, action (move | turn | idle | bump), dir (direction moved),
+    moved, turned (quarter turns), first (the chosen plan's first step, also
+    while turning or idling), plans (top three: first, cost, score, prefix),
+    prefix_dirs, replanned, switched, gain (incumbent cost minus chosen cost),
+    chosen_cost, near_tie, route_class (+1 / -1: side of the straight line to
+    the goal the plan passes), global_first, local_first, rationale_gap,
+    idle_reason, idle_score, act_score, reasons (governor log), new_obs
+    (cells revealed after this tick's action), unknown, frontier_visit,
+    hunger, risk_weight, energy, pred_energy, ice, dist (true distance to
+    the goal after the tick [cells]), memfree_first, memfree_len, plan_len,
+    target (a lure the agent heads for, if any).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+from pathlib import Path
+from typing import Any, Iterable
+
+from .geometry import NAMES
+
+
+def _name(d: int | None) -> str | None:
+    return None if d is None else NAMES[d]
+
+
+def _num(x: float | None, nd: int = 4) -> float | None:
+    if x is None or not math.isfinite(x):
+        return None
+    return round(float(x), nd)
+
+
+def route_class(cells: tuple, goal: tuple[int, int]) -> int:
+    """+1 or -1: which side of the straight line from the start of ``cells`` to ``goal`` the plan passes (0: on it)."""
+    p = cells[0]
+    gx, gy = goal[0] - p[0], goal[1] - p[1]
+    area = sum(gx * (c[1] - p[1]) - gy * (c[0] - p[0]) for c in cells[1:])
+    return (area > 0) - (area < 0)
+
+
+def make_record(t: int, decision, result, agent, dist: float, new_obs: int) -> dict[str, Any]:
+    """Build the trace record of one tick from the agent's decision and the executor's result."""
+    ctx = decision.ctx
+    chosen = ctx.proposal
+    plans = [{"first": _name(c.direction), "cost": _num(c.plan.cost), "score": _num(c.score),
+              "prefix": [list(x) for x in c.plan.cells[1:5]]} for c in ctx.candidates[:3]]
+    best = ctx.best()
+    gap = None
+    if ctx.local_first is not None and best is not None:
+        local = next((c for c in ctx.candidates if c.direction == ctx.local_first), None)
+        if local is not None:
+            gap = _num(local.score - best.score)
+    inc = ctx.incumbent
+    if ctx.idle:
+        action = "idle"
+    elif result.moved:
+        action = "move"
+    elif result.bumped:
+        action = "bump"
+    else:
+        action = "turn"
+    goal = min(agent.goals, key=lambda g: abs(g[0] - ctx.pos[0]) + abs(g[1] - ctx.pos[1]))
+    return {
+        "t": t, "pos": list(ctx.pos), "heading": _name(ctx.heading), "action": action,
+        "dir": _name(decision.direction) if result.moved else None, "moved": result.moved,
+        "turned": result.turned, "first": _name(chosen.direction) if chosen is not None else None,
+        "plans": plans, "prefix_dirs": [_name(d) for d in chosen.plan.directions()[:6]] if chosen else [],
+        "replanned": decision.replanned, "switched": ctx.switched,
+        "gain": _num(inc.score - chosen.score) if inc is not None and chosen is not None else None,
+        "chosen_cost": _num(chosen.score) if chosen is not None else None,
+        "near_tie": ctx.near_tie,
+        "route_class": route_class(chosen.plan.cells, goal) if chosen is not None and len(chosen.plan.cells) > 2 else 0,
+        "global_first": _name(best.direction) if best is not None and ctx.local_candidates else None,
+        "local_first": _name(ctx.local_first) if ctx.local_candidates else None,
+        "rationale_gap": gap, "idle_reason": ctx.idle_reason if ctx.idle else None,
+        "idle_score": _num(ctx.idle_score), "act_score": _num(ctx.act_score), "reasons": ctx.reasons,
+        "new_obs": new_obs, "unknown": agent.beliefs.unknown_count(), "frontier_visit": new_obs > 0,
+        "hunger": _num(agent.beliefs.hunger), "risk_weight": _num(agent.beliefs.risk_weight()),
+        "energy": _num(result.energy, 6), "pred_energy": _num(decision.predicted_energy, 6),
+        "ice": bool(agent.beliefs.ice[result.pos]), "risk": _num(result.risk), "dist": dist,
+        "memfree_first": _name(decision.memory_free_first), "memfree_len": decision.memory_free_len,
+        "plan_len": decision.plan_len, "target": list(decision.target) if decision.target else None,
+    }
+
+
+def write_jsonl(path: str | os.PathLike, records: Iterable[dict[str, Any]]) -> None:
+    """Write records atomically (temporary name, then rename)."""
+    path = Path(path)
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as fh:
+        for r in records:
+            fh.write(json.dumps(r, separators=(",", ":")) + "\n")
+    os.replace(tmp, path)
+
+
+def read_jsonl(path: str | os.PathLike) -> list[dict[str, Any]]:
+    out = []
+    with open(path) as fh:
+        for i, line in enumerate(fh, 1):
+            line = line.strip()
+            if not line:
+                continue
+            try:
+                out.append(json.loads(line))
+            except json.JSONDecodeError:
+                raise ValueError(f"trace {str(path)!r}: line {i} is not valid JSON (truncated file?)") from None
+    return out
