@@ -105,19 +105,19 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
                   "reached_goal": ora.summary["reached_goal"]}
     elif oracle is False:
         oracle = None
-    new_cells = agent.beliefs.observe(agent.pos, 0)
+    new_cells, _ = agent.beliefs.observe(agent.pos, 0)
     reached = agent.pos in agent.goals
     predicted_ticks = None
     for t in range(cfg.max_ticks):
         if reached:
             break
         decision = agent.decide(t, new_cells, float(dist[agent.pos]))
-        if predicted_ticks is None and decision.ctx.proposal is not None:
+        if predicted_ticks is None and decision.ctx.proposal is not None and cfg.policy == "plan":
             predicted_ticks = _predicted_ticks(decision.ctx.proposal.plan.cells, agent.heading)
         result = executor.apply(decision.direction)
         agent.after_step(decision, result.pos, result.heading, result.moved, result.energy)
-        new_cells = agent.beliefs.observe(agent.pos, t + 1)
-        rec = make_record(t, decision, result, agent, float(dist[result.pos]), len(new_cells))
+        new_cells, entered = agent.beliefs.observe(agent.pos, t + 1)
+        rec = make_record(t, decision, result, agent, float(dist[result.pos]), entered, len(new_cells))
         records.append(rec)
         bank.update(rec)
         reached = result.pos in agent.goals

@@ -81,7 +81,7 @@ def summarize(records: list[dict[str, Any]], reached: bool, detectors: dict[str,
             "prefix_edit_rate": sum(1 for e in edits if e),
             "meander_index": round(turns / metres, 4) if metres else None,
             "freeze_ticks": _window_max([not r["moved"] for r in records], 20),
-            "detour_inflation": round(100.0 * (length - oracle_len) / oracle_len, 3) if oracle_len else None,
+            "detour_inflation": round(100.0 * (length - oracle_len) / oracle_len, 3) if oracle_len and reached else None,
             "energy": round(energy, 4),
         },
         "rho": {

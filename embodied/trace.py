@@ -9,7 +9,9 @@ Fields (directions are names such as "N", "SE"; costs are in cost units):
     chosen_cost, near_tie, route_class (+1 / -1: side of the straight line to
     the goal the plan passes), global_first, local_first, rationale_gap,
     idle_reason, idle_score, act_score, reasons (governor log), new_obs
-    (cells revealed after this tick's action), unknown, frontier_visit,
+    (cells that entered the sensing window after this tick's action),
+    revealed (fogged cells among them seen for the first time), unknown,
+    frontier_visit (revealed > 0),
     hunger, risk_weight, energy, pred_energy, ice, dist (true distance to
     the goal after the tick [cells]), memfree_first, memfree_len, plan_len,
     target (a lure the agent heads for, if any).
@@ -43,7 +45,7 @@ def route_class(cells: tuple, goal: tuple[int, int]) -> int:
     return (area > 0) - (area < 0)
 
 
-def make_record(t: int, decision, result, agent, dist: float, new_obs: int) -> dict[str, Any]:
+def make_record(t: int, decision, result, agent, dist: float, new_obs: int, revealed: int) -> dict[str, Any]:
     """Build the trace record of one tick from the agent's decision and the executor's result."""
     ctx = decision.ctx
     chosen = ctx.proposal
@@ -79,7 +81,8 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int) -> d
         "local_first": _name(ctx.local_first) if ctx.local_candidates else None,
         "rationale_gap": gap, "idle_reason": ctx.idle_reason if ctx.idle else None,
         "idle_score": _num(ctx.idle_score), "act_score": _num(ctx.act_score), "reasons": ctx.reasons,
-        "new_obs": new_obs, "unknown": agent.beliefs.unknown_count(), "frontier_visit": new_obs > 0,
+        "new_obs": new_obs, "revealed": revealed,
+        "unknown": agent.beliefs.unknown_count(), "frontier_visit": revealed > 0,
         "hunger": _num(agent.beliefs.hunger), "risk_weight": _num(agent.beliefs.risk_weight()),
         "energy": _num(result.energy, 6), "pred_energy": _num(decision.predicted_energy, 6),
         "ice": bool(agent.beliefs.ice[result.pos]), "risk": _num(result.risk), "dist": dist,

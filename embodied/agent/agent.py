@@ -39,6 +39,11 @@ class Decision:
     improvement: float | None = None
 
 
+def _cue_due(cue: dict, tick: int) -> bool:
+    start, every = cue["tick"], cue.get("every")
+    return tick == start or (every is not None and tick > start and (tick - start) % every == 0)
+
+
 class Agent:
     """The robot's decision stack for one episode.
 
@@ -89,7 +94,7 @@ class Agent:
         self._risk_raw *= cfg.threat_decay
         if cfg.threat_gain:
             for cue in self.cues:
-                hit = (cue.get("tick") == tick) if "tick" in cue else (
+                hit = _cue_due(cue, tick) if "tick" in cue else (
                     chebyshev(self.pos, tuple(cue["cell"])) <= cue.get("radius", 1))
                 if hit:
                     self._risk_raw = max(self._risk_raw, cfg.threat_gain * cue["magnitude"])
@@ -122,7 +127,8 @@ class Agent:
         planner = self._lure_planners.get(key)
         if planner is None:
             planner = self._lure_planners[key] = GridPlanner(self.spec.shape, sorted(key),
-                                                             self.cfg.connectivity, self.cfg.tie_break)
+                                                             self.cfg.connectivity, self.planner.tie_break)
+            planner.turn_cost = self.planner.turn_cost
         to_lure = planner.plan(cost, self.pos, self.heading)
         to_goal = self.planner.plan(cost, self.pos, self.heading)
         if to_lure is None or to_goal is None:
@@ -141,7 +147,7 @@ class Agent:
         end = inc.cells[-1]
         if (target is None and end not in self.goals) or (target is not None and end != target):
             return None
-        c = plan_cost(inc.cells, cost)
+        c = plan_cost(inc.cells, cost, self.planner.turn_cost, self.heading)
         return Candidate(Plan(inc.cells, c), c)
 
     def _greedy_candidates(self) -> list[Candidate]:
@@ -153,7 +159,10 @@ class Agent:
             n = (self.pos[0] + dr, self.pos[1] + dc)
             if 0 <= n[0] < h and 0 <= n[1] < w and not self.beliefs.blocked[n]:
                 out.append(Candidate(Plan((self.pos, n), float(fear[n])), float(fear[n])))
-        out.sort(key=lambda c: c.score)
+        if self.cfg.tie_break == "heading" and self.heading is not None:
+            out.sort(key=lambda c: (c.score, turn_amount(self.heading, c.direction)))
+        else:
+            out.sort(key=lambda c: c.score)
         return out
 
     # ---------------------------------------------------------------- decision

@@ -36,7 +36,7 @@ class Beliefs:
         self.fear = spec.belief.get("fear")
         self.noise = np.ones(shape)
         self.recency = np.zeros(shape)
-        self.last_seen = np.where(self.known, 0, -1)
+        self.last_seen = np.full(shape, -10)
         self.energy_scale = {"ice": 1.0}          # online identification (governor)
         self.mirage_scale = 1.0                    # online calibration of the lure (governor)
         self.uncertainty_scale = 1.0               # online calibration of fog cost (governor)
@@ -55,8 +55,12 @@ class Beliefs:
         self.risk[mask] = src[mask]
         self.blocked |= mask & np.isin(spec.kinds, BLOCKING)
 
-    def observe(self, pos: Cell, tick: int) -> list[Cell]:
-        """Reveal cells within the sensing radius; return the newly seen ones."""
+    def observe(self, pos: Cell, tick: int) -> tuple[list[Cell], int]:
+        """Look around: reveal fogged cells within the sensing radius.
+
+        Returns the newly revealed cells and the number of cells that entered
+        the sensing window this tick (new observations, revealed or not).
+        """
         r = self.radius
         h, w = self.spec.shape
         r0, r1, c0, c1 = max(0, pos[0] - r), min(h, pos[0] + r + 1), max(0, pos[1] - r), min(w, pos[1] + r + 1)
@@ -66,8 +70,9 @@ class Beliefs:
         if new.any():
             self.known |= new
             self._set_known(new)
+        entered = int(np.count_nonzero(window & (self.last_seen < tick - 1)))
         self.last_seen[window] = tick
-        return [tuple(int(v) for v in rc) for rc in np.argwhere(new)]
+        return [tuple(int(v) for v in rc) for rc in np.argwhere(new)], entered
 
     def unknown_count(self) -> int:
         return int((~self.known).sum())

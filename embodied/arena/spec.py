@@ -45,7 +45,8 @@ PERTURBATION_TYPES = {
     # Per-tick relative noise on the believed cost of chosen cells.
     "jitter": {"cells": list, "amplitude": float},
     # Raises the agent's risk weight when it comes within `radius` of `cell`
-    # (or at `tick`); the spike decays in the agent (state-coupled weight).
+    # (or at `tick`, repeating `every` ticks if given); the spike decays in the
+    # agent (state-coupled weight).
     "threat_cue": {"magnitude": float},
     # Adds `rate` per tick to one agent weight.
     "weight_drift": {"weight": str, "rate": float},
@@ -214,6 +215,8 @@ def _validate_perturbation(name: str, i: int, p: Any, shape: tuple[int, int]) ->
             _number(name, f"{where}.radius", p.get("radius", 1), 0, 100)
         elif "tick" in p:
             _number(name, f"{where}.tick", p["tick"], 0, 1e6)
+            if "every" in p:
+                _number(name, f"{where}.every", p["every"], 1, 1e6)
         else:
             _fail(name, f"{where}: a threat_cue needs a 'cell' (with 'radius') or a 'tick'")
     elif kind == "weight_drift":

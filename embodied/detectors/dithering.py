@@ -123,8 +123,9 @@ class MyopicPingPong(Detector):
 
     A reversal is a move opposite to the previous move. Fires when ``window``
     ticks hold at least ``min_reversals`` reversals, at least ``min_obs_share`` of
-    them within ``lag`` ticks after a new observation, and progress is at most
-    ``max_progress`` cells.
+    them within ``lag`` ticks after a new observation, progress is at most
+    ``max_progress`` cells, and the frontier advances (fogged cells revealed)
+    by at most ``max_reveal_rate`` cells per tick.
     """
 
     name = "myopic_ping_pong"
@@ -133,6 +134,7 @@ class MyopicPingPong(Detector):
     min_obs_share: float = 0.5
     lag: int = 3
     max_progress: float = 3.0
+    max_reveal_rate: float = 0.5
 
     def check(self, rec):
         recs = list(self.buffer)
@@ -144,6 +146,8 @@ class MyopicPingPong(Detector):
                 if any(recs[j]["new_obs"] for j in range(max(0, i1 - self.lag), i1 + 1)):
                     obs += 1
         prog = self.progress()
-        if rev >= self.min_reversals and obs >= self.min_obs_share * rev and prog <= self.max_progress:
-            return {"reversals": rev, "with_new_obs": obs, "progress": prog}
+        reveal = sum(r["revealed"] for r in recs) / len(recs)
+        if (rev >= self.min_reversals and obs >= self.min_obs_share * rev and prog <= self.max_progress
+                and reveal <= self.max_reveal_rate):
+            return {"reversals": rev, "with_new_obs": obs, "progress": prog, "frontier_advance": round(reveal, 3)}
         return None

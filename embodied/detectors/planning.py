@@ -24,10 +24,10 @@ def prefix_edit(prev: dict, rec: dict, k: int) -> float | None:
     is not an edit. Steps are directions, so nothing depends on coordinates.
     """
     a, b = prev.get("prefix_dirs"), rec.get("prefix_dirs")
+    if a and prev["moved"] and a[0] == prev["dir"]:
+        a = a[1:]
     if not a or not b:
         return None
-    if prev["moved"] and a[0] == prev["dir"]:
-        a = a[1:]
     a, b = a[:k], b[:k]
     n = max(len(a), len(b))
     return levenshtein(a, b) / n if n else 0.0

@@ -38,15 +38,18 @@ class FutileSearch(Detector):
     """Moving a lot without getting closer: low progress, high meander, energy not matched by progress.
 
     Fires when over ``window`` ticks the robot moved on at least half of them, made
-    at most ``max_progress`` cells of progress, turned at least ``min_turns_per_m``
-    times per metre, and the energy gap (energy spent minus the nominal energy of
-    the progress made) exceeds ``min_energy_gap``.
+    at most ``max_progress`` cells of progress, meandered (at least
+    ``min_turns_per_m`` turns per metre, or at least ``min_retreat_share`` of its
+    moves taking it farther from the goal: approach and retreat), and the energy
+    gap (energy spent minus the nominal energy of the progress made) exceeds
+    ``min_energy_gap``.
     """
 
     name = "futile_search"
     window: int = 16
     max_progress: float = 3.0
     min_turns_per_m: float = 0.8
+    min_retreat_share: float = 0.3
     min_energy_gap: float = 4.0
     cell_size: float = 0.5
 
@@ -58,8 +61,11 @@ class FutileSearch(Detector):
         prog = self.progress()
         metres = moves * self.cell_size
         turns = sum(r["turned"] for r in recs)
+        retreats = sum(1 for a, b in zip(recs, recs[1:]) if b["moved"] and b["dist"] > a["dist"]) / moves
         energy = sum(r["energy"] for r in recs)
         gap = energy - max(prog, 0.0)
-        if prog <= self.max_progress and turns / metres >= self.min_turns_per_m and gap >= self.min_energy_gap:
-            return {"progress": prog, "turns_per_m": round(turns / metres, 3), "energy_gap": round(gap, 3)}
+        meander = turns / metres >= self.min_turns_per_m or retreats >= self.min_retreat_share
+        if prog <= self.max_progress and meander and gap >= self.min_energy_gap:
+            return {"progress": prog, "turns_per_m": round(turns / metres, 3), "retreat_share": round(retreats, 3),
+                    "energy_gap": round(gap, 3)}
         return None

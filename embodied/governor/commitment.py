@@ -15,7 +15,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-from ..geometry import turn_ticks
 from .base import Context, Lever
 
 
@@ -109,16 +108,24 @@ class Commitment(Lever):
 
 @dataclasses.dataclass
 class HeadingChangeCost(Lever):
-    """A small cost per tick of turning that a first step needs [cost units]."""
+    """A small cost per 90 degrees of heading change, on the first step and along the plan [cost units]."""
 
     name = "heading_change_cost"
     cost_per_turn: float = 0.4
 
-    def shape(self, ctx: Context) -> None:
-        for c in ctx.candidates + ([ctx.incumbent] if ctx.incumbent else []):
-            d = c.direction
-            if d is not None and ctx.heading is not None:
-                c.score += self.cost_per_turn * turn_ticks(ctx.heading, d)
+    def beliefs(self, agent, ctx: Context) -> None:
+        agent.planner.turn_cost = self.cost_per_turn / 2
+
+
+@dataclasses.dataclass
+class CanonicalTieBreak(Lever):
+    """A deterministic, heading-consistent tie-break for exact ties ("heading" policy of the planner)."""
+
+    name = "canonical_tie_break"
+    policy: str = "heading"
+
+    def beliefs(self, agent, ctx: Context) -> None:
+        agent.planner.tie_break = self.policy
 
 
 @dataclasses.dataclass

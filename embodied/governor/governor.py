@@ -12,7 +12,8 @@ from typing import Any
 from .base import Context, Lever
 from .calibration import (Extinction, FrontierTieBreak, InformationGainBonus, LureCalibration,
                           ProgressQuota, RegionIdentification, VisitPenalty)
-from .commitment import Commitment, HeadingChangeCost, ImprovementBudget, ReversalCost, TabuUndo
+from .commitment import (CanonicalTieBreak, Commitment, HeadingChangeCost, ImprovementBudget, ReversalCost,
+                         TabuUndo)
 from .fusion import Fusion, VetoZones
 from .idle import AntiIdleTax, MarginToStayIdle, MinimumStep, PauseBudget
 from .smoothing import CostEma, HysteresisBand, ObservationMemory, WeightEma
@@ -20,7 +21,7 @@ from .smoothing import CostEma, HysteresisBand, ObservationMemory, WeightEma
 #: Every lever by name, in the order the governor applies them.
 LEVERS: dict[str, type[Lever]] = {cls.name: cls for cls in (
     CostEma, WeightEma, HysteresisBand, ObservationMemory, RegionIdentification, LureCalibration,
-    InformationGainBonus, Extinction, ProgressQuota,
+    InformationGainBonus, Extinction, ProgressQuota, CanonicalTieBreak,
     HeadingChangeCost, ReversalCost, TabuUndo, VisitPenalty, FrontierTieBreak, Fusion, VetoZones,
     Commitment, ImprovementBudget,
     MarginToStayIdle, PauseBudget, MinimumStep, AntiIdleTax)}

@@ -68,6 +68,8 @@ class GridPlanner:
         self.goals = list(goals)
         self.connectivity = connectivity
         self.tie_break = tie_break
+        #: cost per 45 degrees of heading change along a plan [cost units]
+        self.turn_cost = 0.0
         self.dirs = directions(connectivity)
         h, w = shape
         self._neighbours: list[list[tuple[int, int, float]]] = []
@@ -108,6 +110,7 @@ class GridPlanner:
         goal_idx = self._goal_idx
         nbrs = self._neighbours
         policy = self.tie_break
+        turn_cost = self.turn_cost
         g = {s: 0.0}
         turns = {s: 0}
         head = {s: heading}
@@ -143,8 +146,9 @@ class GridPlanner:
                 cj = flat[j]
                 if cj == math.inf or j in closed:
                     continue
-                gj = gn + cj * length
-                tj = tn + (0 if hn is None or hn == d else turn_amount(hn, d))
+                turn = 0 if hn is None or hn == d else turn_amount(hn, d)
+                gj = gn + cj * length + turn_cost * turn
+                tj = tn + turn
                 old = g.get(j)
                 if old is not None:
                     if gj > old + 1e-12:
@@ -190,7 +194,8 @@ class GridPlanner:
             sub = self.plan(cost, n, d, flat, cmin)
             if sub is None:
                 continue
-            plan = Plan((start,) + sub.cells, cn * step_length(d) + sub.cost)
+            first_turn = 0 if heading is None else turn_amount(heading, d)
+            plan = Plan((start,) + sub.cells, cn * step_length(d) + sub.cost + self.turn_cost * first_turn)
             key = n if self.tie_break == "canonical" else rank
             out.append(((round(plan.cost, 9), key), plan))
         out.sort(key=lambda kp: kp[0])
@@ -202,12 +207,19 @@ class GridPlanner:
         return list(self.dirs)
 
 
-def plan_cost(plan_cells: tuple[Cell, ...] | list[Cell], cost: np.ndarray) -> float:
-    """Cost of following ``plan_cells`` under ``cost`` (inf if it enters a blocked cell)."""
+def plan_cost(plan_cells: tuple[Cell, ...] | list[Cell], cost: np.ndarray,
+              turn_cost: float = 0.0, heading: int | None = None) -> float:
+    """Cost of following ``plan_cells`` under ``cost`` (inf if it enters a blocked cell),
+    with ``turn_cost`` per 45 degrees of heading change starting from ``heading``."""
     total = 0.0
+    h = heading
     for a, b in zip(plan_cells, plan_cells[1:]):
         c = cost[b]
         if not math.isfinite(c):
             return math.inf
-        total += c * (math.sqrt(2.0) if a[0] != b[0] and a[1] != b[1] else 1.0)
+        d = DELTAS.index((b[0] - a[0], b[1] - a[1]))
+        total += c * (math.sqrt(2.0) if d % 2 else 1.0)
+        if turn_cost and h is not None and h != d:
+            total += turn_cost * turn_amount(h, d)
+        h = d
     return total
