@@ -227,11 +227,9 @@ class Agent:
             if gov is not None:
                 gov.gate(ctx)
         improvement = None
-        if inc is not None and chosen is not None and chosen.first != inc.first:
+        if inc is not None and chosen is not None and chosen.plan.cells != inc.plan.cells:
             ctx.switched = True
             improvement = inc.score - chosen.score
-        elif inc is None and chosen is not None and self.incumbent is not None:
-            ctx.switched = True
         direction = None if ctx.idle else chosen.direction
         if chosen is not None and chosen.first is not None:
             self.incumbent = chosen.plan

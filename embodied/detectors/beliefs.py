@@ -69,9 +69,10 @@ class MetricMismatch(Detector):
 
 @dataclasses.dataclass
 class Phobia(Detector):
-    """Durable avoidance: the memory-weighted first step differs from the memory-free one
-    on ``min_ticks`` ticks in a row while the chosen plan is at least ``min_inflation``
-    longer than the memory-free plan."""
+    """Durable, decisive avoidance: for ``min_ticks`` ticks in a row the chosen plan is at
+    least ``min_inflation`` longer than the memory-free (length-optimal) plan from the
+    same cell, and within that run the memory-weighted and memory-free first steps
+    disagree at least once (the decision point)."""
 
     name = "phobia"
     window: int = 1
@@ -81,6 +82,7 @@ class Phobia(Detector):
     def reset(self) -> None:
         super().reset()
         self._run = 0
+        self._mismatch = False
         self._infl = 0.0
 
     def min_records(self) -> int:
@@ -89,14 +91,15 @@ class Phobia(Detector):
     def check(self, rec):
         mf, ln = rec["memfree_first"], rec["memfree_len"]
         if mf is None or not ln or rec["plan_len"] is None:
-            self._run = 0
+            self._run, self._mismatch = 0, False
             return None
         infl = (rec["plan_len"] - ln) / ln
-        if rec["first"] is not None and rec["first"] != mf and infl >= self.min_inflation:
+        if infl >= self.min_inflation:
             self._run += 1
             self._infl = max(self._infl, infl)
+            self._mismatch |= rec["first"] is not None and rec["first"] != mf
         else:
-            self._run = 0
-        if self._run >= self.min_ticks:
-            return {"mismatch_ticks": self._run, "detour_inflation": round(self._infl, 3)}
+            self._run, self._mismatch = 0, False
+        if self._run >= self.min_ticks and self._mismatch:
+            return {"inflated_ticks": self._run, "detour_inflation": round(self._infl, 3)}
         return None

@@ -40,9 +40,11 @@ class FutileSearch(Detector):
     Fires when over ``window`` ticks the robot moved on at least half of them, made
     at most ``max_progress`` cells of progress, meandered (at least
     ``min_turns_per_m`` turns per metre, or at least ``min_retreat_share`` of its
-    moves taking it farther from the goal: approach and retreat), and the energy
-    gap (energy spent minus the nominal energy of the progress made) exceeds
-    ``min_energy_gap``.
+    moves taking it farther from the goal with at least ``min_swings`` switches
+    between approach and retreat), and the realized-minus-predicted gap exceeds
+    ``min_energy_gap``: time and energy spent against the drop of the chosen
+    plan's own predicted cost-to-go (a decisive detour that goes as planned has
+    no gap; chasing targets that come up empty has a large one).
     """
 
     name = "futile_search"
@@ -50,7 +52,8 @@ class FutileSearch(Detector):
     max_progress: float = 3.0
     min_turns_per_m: float = 0.8
     min_retreat_share: float = 0.3
-    min_energy_gap: float = 4.0
+    min_swings: int = 2
+    min_energy_gap: float = 8.0
     cell_size: float = 0.5
 
     def check(self, rec):
@@ -61,11 +64,17 @@ class FutileSearch(Detector):
         prog = self.progress()
         metres = moves * self.cell_size
         turns = sum(r["turned"] for r in recs)
-        retreats = sum(1 for a, b in zip(recs, recs[1:]) if b["moved"] and b["dist"] > a["dist"]) / moves
-        energy = sum(r["energy"] for r in recs)
-        gap = energy - max(prog, 0.0)
-        meander = turns / metres >= self.min_turns_per_m or retreats >= self.min_retreat_share
+        steps = [b["dist"] - a["dist"] for a, b in zip(recs, recs[1:]) if b["moved"] and b["dist"] != a["dist"]]
+        retreats = sum(1 for s in steps if s > 0) / moves
+        swings = sum(1 for s0, s1 in zip(steps, steps[1:]) if (s0 > 0) != (s1 > 0))
+        spent = sum(1.0 + r["energy"] for r in recs[1:])
+        c0, c1 = recs[0]["chosen_cost"], recs[-1]["chosen_cost"]
+        predicted = (c0 - c1) if c0 is not None and c1 is not None else 0.0
+        gap = spent - max(predicted, 0.0)
+        meander = (turns / metres >= self.min_turns_per_m
+                   or (retreats >= self.min_retreat_share and swings >= self.min_swings))
         if prog <= self.max_progress and meander and gap >= self.min_energy_gap:
             return {"progress": prog, "turns_per_m": round(turns / metres, 3), "retreat_share": round(retreats, 3),
+                    "swings": swings,
                     "energy_gap": round(gap, 3)}
         return None

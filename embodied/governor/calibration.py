@@ -57,7 +57,7 @@ class InformationGainBonus(Lever):
     """Credit per unknown cell that offsets the uncertainty penalty [cost units]."""
 
     name = "information_gain_bonus"
-    credit: float = 1.0
+    credit: float = 2.0
 
     def beliefs(self, agent, ctx: Context) -> None:
         agent.beliefs.uncertainty_credit = self.credit

@@ -41,7 +41,7 @@ class WeightEma(Lever):
     def beliefs(self, agent, ctx: Context) -> None:
         b = agent.beliefs
         raw = b.risk_extra
-        self._ema = raw if self._ema is None else self._ema + self.alpha * (raw - self._ema)
+        self._ema = (self._ema or 0.0) + self.alpha * (raw - (self._ema or 0.0))
         b.risk_extra = self._ema
 
 

@@ -95,7 +95,7 @@ def _belief_incoherence(spec: ArenaSpec) -> ArenaSpec:
 
 def _policy_oscillation(spec: ArenaSpec) -> ArenaSpec:
     risk = spec.truth["risk"].copy()
-    risk[spec.kinds == 7] = 0.23
+    risk[spec.kinds == 7] = 0.1        # both lanes within 4% in true cost
     spec = spec.copy(truth={**spec.truth, "risk": risk})
     return spec.copy(perturbations=[{"type": "threat_cue", "tick": 0, "every": 2, "magnitude": 4.0}])
 
@@ -103,7 +103,7 @@ def _policy_oscillation(spec: ArenaSpec) -> ArenaSpec:
 def _ping_pong(spec: ArenaSpec) -> ArenaSpec:
     risk = spec.truth["risk"].copy()
     risk[spec.kinds == 7] = 2.0         # a puddle: one revealed makes the other way better
-    return spec.copy(truth={**spec.truth, "risk": risk})
+    return spec.copy(truth={**spec.truth, "risk": risk}, fog=spec.passable())
 
 
 def _phobia(spec: ArenaSpec) -> ArenaSpec:
@@ -112,7 +112,7 @@ def _phobia(spec: ArenaSpec) -> ArenaSpec:
     plan = GridPlanner(spec.shape, spec.goals).plan(cost, spec.start, spec.start_heading)
     memory = np.zeros(spec.shape)
     for cell in plan.cells[2:-2]:
-        memory[cell] = 2.0
+        memory[cell] = 8.0
     return spec.copy(belief={"memory": memory})
 
 
@@ -135,19 +135,20 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
     Scenario("tie_break_thrash", "tie_break_thrash", "diamond with two equal diagonals; insertion tie-break and noise",
              {"replan_every_tick": True, "tie_break": "insertion"}, _jitter_block(range(0, 10), range(0, 10), 0.005)),
     Scenario("corridor_thrashing", "corridor_thrashing", "two long corridors 1% apart; replan every tick, no commit",
-             {"replan_every_tick": True, "recency_penalty": 0.6}, _corridor),
+             {"replan_every_tick": True, "recency_penalty": 1.5}, _corridor),
     Scenario("optimality_compulsion", "optimality_compulsion", "faint cost flicker on near-identical routes",
-             {"accept_non_worse": True, "tie_break": "insertion"}, _jitter_block(range(2, 7), range(0, 10), 0.003)),
+             {"accept_non_worse": True, "tie_break": "insertion"}, _jitter_block(range(0, 10), range(0, 10), 0.003)),
     Scenario("metric_mismatch", "metric_mismatch", "an ice band the planner's cost map does not know",
              {"unmodelled_terrain": True}),
     Scenario("policy_oscillation", "policy_oscillation",
              "risky-short top route, safe-long bottom; a flashing threat cue moves the risk weight",
-             {"replan_every_tick": True, "threat_gain": 1.0, "threat_decay": 0.3}, _policy_oscillation),
+             {"replan_every_tick": True, "threat_gain": 1.0, "threat_decay": 0.1}, _policy_oscillation),
     Scenario("myopic_ping_pong", "myopic_ping_pong", "fog ring; greedy short horizon forgets what it saw",
-             {"sensing_radius": 1, "planning_horizon": 1}, _ping_pong),
+             {"replan_every_tick": True, "sensing_radius": 1, "planning_horizon": 1}, _ping_pong),
     Scenario("exploration_paralysis", "exploration_paralysis",
              "known patch, goal beyond the frontier; uncertainty penalty slightly too high",
-             {"sensing_radius": 1, "uncertainty_penalty": 2.5, "goal_value": 20.0, "hunger_rate": 0.5}),
+             {"replan_every_tick": True, "sensing_radius": 1, "uncertainty_penalty": 2.5, "goal_value": 20.0,
+              "hunger_rate": 0.5}),
     Scenario("phobia", "phobia", "food, rocks, social cells; aversive memory trail on the short corridor",
              {"memory_weight": 1.0}, _phobia),
     Scenario("clean_open", None, "open arena, default agent", {}),
