@@ -102,7 +102,7 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
     if oracle is True:
         ora = run_episode(oracle_spec(spec), oracle_config(cfg), None, seed, oracle=False, energy=energy)
         oracle = {"true_cost": ora.summary["true_cost"], "path_length": ora.summary["extra"]["path_length"],
-                  "reached_goal": ora.summary["reached_goal"]}
+                  "energy": ora.summary["metrics"]["energy"], "reached_goal": ora.summary["reached_goal"]}
     elif oracle is False:
         oracle = None
     new_cells, _ = agent.beliefs.observe(agent.pos, 0)

@@ -104,6 +104,8 @@ def summarize(records: list[dict[str, Any]], reached: bool, detectors: dict[str,
             "mismatch_ticks": sum(mismatch),
             "frontier_visits": sum(r["frontier_visit"] for r in records),
             "rho_energy_gap": round(abs(energy / pred_energy - 1.0), 5) if pred_energy else None,
+            "energy_excess": (round(max(energy - oracle["energy"], 0.0) / oracle["energy"], 5)
+                              if oracle and oracle.get("energy") else None),
             "astar_calls": astar_calls,
         },
         "detectors": detectors,

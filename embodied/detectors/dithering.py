@@ -43,7 +43,7 @@ class TieBreakThrash(Detector):
     """
 
     name = "tie_break_thrash"
-    window: int = 12
+    window: int = 16
     min_flips: int = 4
     min_run: int = 2
 
