@@ -176,13 +176,13 @@ def validate(spec: ArenaSpec) -> None:
             finite = np.isfinite(arr)
             if not finite.all():
                 r, c = (int(v) for v in np.argwhere(~finite)[0])
-                _fail(name, f"{group}.{key}: row {r}, column {c}: value {arr[r, c]!r} is not finite")
+                _fail(name, f"{group}.{key}: row {r}, column {c}: value {float(arr[r, c])!r} is not finite")
             if (arr < 0).any():
                 r, c = (int(v) for v in np.argwhere(arr < 0)[0])
-                _fail(name, f"{group}.{key}: row {r}, column {c}: value {arr[r, c]!r} is negative")
+                _fail(name, f"{group}.{key}: row {r}, column {c}: value {float(arr[r, c])!r} is negative")
             if (arr > 1e6).any():
                 r, c = (int(v) for v in np.argwhere(arr > 1e6)[0])
-                _fail(name, f"{group}.{key}: row {r}, column {c}: value {arr[r, c]!r} exceeds 1e6")
+                _fail(name, f"{group}.{key}: row {r}, column {c}: value {float(arr[r, c])!r} exceeds 1e6")
     if spec.fog.shape != shape or spec.fog.dtype != bool:
         _fail(name, f"fog: expected a {shape} boolean grid, got {spec.fog.shape} {spec.fog.dtype}")
     for i, p in enumerate(spec.perturbations):

@@ -1,0 +1,218 @@
+"""The `embodied` command line; the only module that prints.
+
+    embodied run (--arena FILE | --scenario NAME) [--governor off|on|FILE] [--seed N] --out DIR
+    embodied scenarios [list]
+    embodied scenarios export NAME --out FILE.json
+    embodied taxonomy --seeds N --physics grid --out TABLE.json [--traces DIR] [--workers N]
+
+Bad input gets one line on stderr naming the field and the value, and exit code 2.
+Outputs are written to a temporary name and renamed, so nothing already there is
+half-overwritten; an existing output is refused unless --force is given.
+"""
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("MUJOCO_GL", "osmesa")  # before anything can import mujoco
+
+import argparse
+import json
+import sys
+from pathlib import Path
+from typing import Any
+
+from .agent import AgentConfig
+from .arena import ArenaError, dumps, load
+from .governor import Governor
+
+
+class CliError(Exception):
+    """A user error: printed as one line, exit code 2."""
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(text)
+    os.replace(tmp, path)
+
+
+def _prepare_file(path: str, force: bool) -> Path:
+    p = Path(path)
+    if p.exists() and not force:
+        raise CliError(f"--out: {path!r} already exists (use --force to replace it)")
+    if p.exists() and p.is_dir():
+        raise CliError(f"--out: {path!r} is a directory, expected a file")
+    parent = p.parent if str(p.parent) else Path(".")
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise CliError(f"--out: cannot create {str(parent)!r} ({e.strerror})") from None
+    if not os.access(parent, os.W_OK):
+        raise CliError(f"--out: {str(parent)!r} is not writable")
+    return p
+
+
+def _prepare_dir(path: str, force: bool) -> Path:
+    p = Path(path)
+    if p.exists() and not p.is_dir():
+        raise CliError(f"--out: {path!r} exists and is not a directory")
+    if p.exists() and any(p.iterdir()) and not force:
+        raise CliError(f"--out: directory {path!r} is not empty (use --force to write into it)")
+    try:
+        p.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise CliError(f"--out: cannot create {path!r} ({e.strerror})") from None
+    if not os.access(p, os.W_OK):
+        raise CliError(f"--out: {path!r} is not writable")
+    return p
+
+
+def _json_file(path: str, what: str) -> Any:
+    try:
+        return json.loads(Path(path).read_text())
+    except FileNotFoundError:
+        raise CliError(f"{what}: file {path!r} not found") from None
+    except json.JSONDecodeError as e:
+        raise CliError(f"{what}: {path!r} is not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})") from None
+    except OSError as e:
+        raise CliError(f"{what}: cannot read {path!r} ({e.strerror})") from None
+
+
+def _governor(value: str) -> Governor | None:
+    if value == "off":
+        return None
+    if value == "on":
+        return Governor.default()
+    return Governor.from_config(_json_file(value, "--governor"))
+
+
+def cmd_run(args: argparse.Namespace) -> int:
+    from .episode import run_episode
+    from .scenarios import build, get
+    from .trace import write_jsonl
+    if bool(args.arena) == bool(args.scenario):
+        raise CliError("run: give exactly one of --arena FILE or --scenario NAME")
+    if args.scenario:
+        try:
+            get(args.scenario)
+        except KeyError as e:
+            raise CliError(str(e.args[0])) from None
+        spec, cfg = build(args.scenario, args.variant)
+    else:
+        spec, cfg = load(args.arena), AgentConfig()
+    if args.agent:
+        overrides = _json_file(args.agent, "--agent")
+        if not isinstance(overrides, dict):
+            raise CliError(f"--agent: {args.agent!r} must hold a JSON object of settings")
+        cfg = AgentConfig.from_dict({**cfg.to_dict(), **overrides})
+    governor = _governor(args.governor)
+    out = _prepare_dir(args.out, args.force)
+    ep = run_episode(spec, cfg, governor, args.seed)
+    write_jsonl(out / "trace.jsonl", ep.records)
+    _write_atomic(out / "summary.json", json.dumps(ep.summary, indent=1))
+    _write_atomic(out / "arena.json", dumps(spec))
+    _write_atomic(out / "config.json", json.dumps({
+        "agent": cfg.to_dict(), "governor": governor.config() if governor else None, "seed": args.seed,
+        "scenario": args.scenario, "arena": args.arena, "variant": args.variant}, indent=1))
+    s = ep.summary
+    fired = [k for k, v in s["detectors"].items() if v["fired"]]
+    if s.get("infeasible"):
+        print(f"{spec.name}: infeasible ({s['infeasible']}); wrote {out}")
+        return 0
+    regret = "n/a" if s["regret"] is None else f"{s['regret']:.3f}"
+    print(f"{spec.name}: reached_goal={s['reached_goal']} ticks={s['ticks']} regret={regret} "
+          f"detectors fired: {', '.join(fired) or 'none'}")
+    print(f"wrote {out}/trace.jsonl and {out}/summary.json")
+    return 0
+
+
+def cmd_scenarios(args: argparse.Namespace) -> int:
+    from .scenarios import SCENARIOS, build, get
+    if args.action in (None, "list"):
+        for s in SCENARIOS.values():
+            kind = s.behaviour or "clean control"
+            print(f"{s.name:24s} {kind:22s} {s.description}")
+        return 0
+    if not args.name:
+        raise CliError("scenarios export: give a scenario NAME")
+    if not args.out:
+        raise CliError("scenarios export: give --out FILE.json")
+    try:
+        get(args.name)
+    except KeyError as e:
+        raise CliError(str(e.args[0])) from None
+    spec, cfg = build(args.name, args.variant)
+    path = _prepare_file(args.out, args.force)
+    data = json.loads(dumps(spec))
+    data["comment"] = f"scenario {args.name}; agent knobs: " + json.dumps(get(args.name).knobs)
+    _write_atomic(path, json.dumps(data, indent=1))
+    print(f"wrote {path}")
+    return 0
+
+
+def cmd_taxonomy(args: argparse.Namespace) -> int:
+    from .taxonomy import format_table, run_all, table, write_traces
+    if args.physics != "grid":
+        raise CliError(f"--physics: {args.physics!r} is not available yet (only 'grid'; MuJoCo comes with the embodied executor)")
+    if args.seeds < 1:
+        raise CliError(f"--seeds: expected a positive integer, got {args.seeds}")
+    if args.workers < 1:
+        raise CliError(f"--workers: expected a positive integer, got {args.workers}")
+    path = _prepare_file(args.out, args.force)
+    traces = _prepare_dir(args.traces, args.force) if args.traces else None
+    results = run_all(args.seeds, args.workers)
+    t = table(results, args.seeds, args.physics)
+    _write_atomic(path, json.dumps(t, indent=1))
+    if traces is not None:
+        write_traces(results, traces)
+    print(format_table(t))
+    print(f"wrote {path}" + (f"; traces under {traces}" if traces else ""))
+    return 0
+
+
+def parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="embodied", description="Algorithmic neuroses in embodied navigation.")
+    sub = p.add_subparsers(dest="command", required=True)
+    r = sub.add_parser("run", help="run one episode")
+    r.add_argument("--arena", help="a .txt ASCII map or a .json arena")
+    r.add_argument("--scenario", help="a catalogue scenario (see `embodied scenarios`)")
+    r.add_argument("--variant", default="identity", choices=["identity", "mirror", "flip", "transpose", "embed"])
+    r.add_argument("--governor", default="off", help="off, on (the hand-written governor) or a JSON lever file")
+    r.add_argument("--agent", help="JSON file of agent settings overriding the scenario's")
+    r.add_argument("--seed", type=int, default=0)
+    r.add_argument("--physics", default="grid", choices=["grid"])
+    r.add_argument("--out", required=True, help="output directory")
+    r.add_argument("--force", action="store_true", help="write into a non-empty output directory")
+    r.set_defaults(func=cmd_run)
+    s = sub.add_parser("scenarios", help="list or export catalogue scenarios")
+    s.add_argument("action", nargs="?", choices=["list", "export"])
+    s.add_argument("name", nargs="?")
+    s.add_argument("--variant", default="identity", choices=["identity", "mirror", "flip", "transpose", "embed"])
+    s.add_argument("--out")
+    s.add_argument("--force", action="store_true")
+    s.set_defaults(func=cmd_scenarios)
+    t = sub.add_parser("taxonomy", help="the taxonomy table over many seeds")
+    t.add_argument("--seeds", type=int, default=20)
+    t.add_argument("--physics", default="grid")
+    t.add_argument("--out", required=True, help="table JSON file")
+    t.add_argument("--traces", help="directory for every episode's trace and summary")
+    t.add_argument("--workers", type=int, default=1, help="worker processes (spawn); results do not depend on it")
+    t.add_argument("--force", action="store_true")
+    t.set_defaults(func=cmd_taxonomy)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (CliError, ArenaError, ValueError) as e:
+        print(f"embodied: error: {e}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("embodied: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())
