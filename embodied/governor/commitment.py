@@ -62,19 +62,21 @@ class Commitment(Lever):
         best = ctx.best()
         if best is None:
             return
-        if inc is None or not math.isfinite(inc.score):
+        if inc is None:
             self._moves_left = self.commit_steps
             ctx.proposal = best
             return
-        breach = self._breach(ctx)
+        on_plan = set(inc.plan.cells)
+        novel = [c for c in ctx.new_cells if c in on_plan and ctx.agent.beliefs.blocked[c]]
+        if novel or any(c in ctx.agent.goals for c in ctx.new_cells):
+            what = f"cell {list(novel[0])} is blocked" if novel else "a goal came into view"
+            ctx.note(self, f"override (novel observation: {what})")
+            ctx.proposal = best
+            self._moves_left = self.commit_steps
+            return
+        breach = "the plan is blocked" if not math.isfinite(inc.score) else self._breach(ctx)
         if breach:
             ctx.note(self, f"override (safety breach: {breach})")
-            ctx.proposal = best
-            self._moves_left = self.commit_steps
-            return
-        if any(c in ctx.agent.goals for c in ctx.new_cells) or any(
-                ctx.agent.beliefs.blocked[c] for c in ctx.new_cells if c in set(inc.plan.cells)):
-            ctx.note(self, "override (novel observation on the plan)")
             ctx.proposal = best
             self._moves_left = self.commit_steps
             return
@@ -125,6 +127,8 @@ class CanonicalTieBreak(Lever):
     policy: str = "heading"
 
     def beliefs(self, agent, ctx: Context) -> None:
+        if self.policy not in ("heading", "canonical"):
+            raise ValueError(f"governor.canonical_tie_break.policy: expected heading or canonical, got {self.policy!r}")
         agent.planner.tie_break = self.policy
 
 

@@ -53,7 +53,11 @@ class Governor:
             for key, value in params.items():
                 if key not in fields:
                     raise ValueError(f"governor.{name}.{key}: unknown parameter")
-                if isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or value < 0:
+                default = fields[key].default
+                if isinstance(default, str):
+                    if not isinstance(value, str):
+                        raise ValueError(f"governor.{name}.{key}: expected a string, got {value!r}")
+                elif isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or value < 0:
                     raise ValueError(f"governor.{name}.{key}: expected a non-negative number, got {value!r}")
             levers.append(LEVERS[name](**params))
         return cls(levers)

@@ -1,0 +1,263 @@
+"""Benchmark of the grid testbed: episode throughput, A* share, taxonomy wall time.
+
+What is measured (area ``grid``):
+
+* ``episodes_per_s``: grid episodes per second over the taxonomy scenarios
+  (``embodied.scenarios.BEHAVIOUR_SCENARIOS``), each run naive and governed
+  (``Governor.default()``) over a few seeds (seed ``s`` in variant
+  ``variant_for_seed(s)``), with ``oracle=False`` so only the episode itself is
+  timed. Building the arena and the governor happens outside the clock.
+* ``episode_over_astar``: total episode time / time spent inside A* calls
+  (``GridPlanner.plan``; ``GridPlanner.alternatives`` calls it once per first
+  step). Target: <= 2.0, i.e. an episode costs at most twice the A* calls it
+  makes. A* time is taken in the same run as the episodes: ``GridPlanner.plan``
+  is wrapped with a timer (the class attribute is patched for the duration of
+  the measurement and restored afterwards). ``GridPlanner.alternatives`` and
+  ``LocalPlanner.alternatives`` are wrapped as well and reported separately
+  (``alternatives`` includes the ``plan`` calls it makes; the local window
+  planner is not A* and does not count toward the A* time).
+* ``astar_calls_per_episode``: ``GridPlanner.plan`` calls per episode.
+* ``taxonomy_20_seeds_s``: wall time of the whole 20-seed grid taxonomy
+  (``embodied.taxonomy.run_all(20)`` then ``table(...)``), once, serially.
+  Target: < 60 s on a 2-core machine.
+
+The per-repeat figures are reported as the median over repeats. The timer
+wrapper costs two ``perf_counter`` calls per wrapped call; it is included in
+the episode time (and hence, slightly, in the ratio's numerator).
+
+Usage (from the repository root)::
+
+    PYTHONPATH=. python3 scripts/bench.py [--quick] [--json FILE] [--repeats N]
+                                          [--seeds N] [--profile N]
+
+``--quick`` runs fewer repeats and seeds and skips the 20-seed taxonomy (a
+smoke run). ``--json FILE`` also writes the figures as JSON, one object per
+area (``{"grid": {...}}``), atomically (temp file, then ``os.replace``).
+``--profile N`` additionally runs N seeds of every scenario, naive and governed,
+under cProfile (uninstrumented) and prints the top entries by tottime.
+"""
+from __future__ import annotations
+
+import argparse
+import contextlib
+import cProfile
+import functools
+import io
+import json
+import os
+import platform
+import pstats
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Any, Callable, Iterator
+
+from embodied.episode import run_episode
+from embodied.governor import Governor
+from embodied.planning import GridPlanner, LocalPlanner
+from embodied.scenarios import BEHAVIOUR_SCENARIOS, build, variant_for_seed
+
+EPISODE_OVER_ASTAR_TARGET = 2.0      # at most
+TAXONOMY_SECONDS_TARGET = 60.0       # under, serial, 2-core machine
+TAXONOMY_SEEDS = 20
+
+#: (class, attribute, report key) of the methods timed during the episodes.
+TIMED: tuple[tuple[type, str, str], ...] = (
+    (GridPlanner, "plan", "astar"),
+    (GridPlanner, "alternatives", "alternatives"),
+    (LocalPlanner, "alternatives", "local"),
+)
+
+
+class Timers:
+    """Accumulated seconds and call counts per wrapped method; counts only while ``active``."""
+
+    def __init__(self) -> None:
+        self.active = False
+        self.seconds = {key: 0.0 for _, _, key in TIMED}
+        self.calls = {key: 0 for _, _, key in TIMED}
+
+    def reset(self) -> None:
+        for key in self.seconds:
+            self.seconds[key] = 0.0
+            self.calls[key] = 0
+
+
+def _timed(fn: Callable, key: str, timers: Timers) -> Callable:
+    clock = time.perf_counter
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        if not timers.active:
+            return fn(*args, **kwargs)
+        t0 = clock()
+        try:
+            return fn(*args, **kwargs)
+        finally:
+            timers.seconds[key] += clock() - t0
+            timers.calls[key] += 1
+
+    return wrapper
+
+
+@contextlib.contextmanager
+def instrumented(timers: Timers) -> Iterator[Timers]:
+    """Patch the timed methods on their classes; restore the originals on exit."""
+    saved = [(cls, name, cls.__dict__[name]) for cls, name, _ in TIMED]
+    try:
+        for (cls, name, key), (_, _, original) in zip(TIMED, saved):
+            setattr(cls, name, _timed(original, key, timers))
+        yield timers
+    finally:
+        for cls, name, original in saved:
+            setattr(cls, name, original)
+
+
+def _jobs(seeds: int) -> list[tuple[str, int, bool]]:
+    return [(s.name, seed, governed) for s in BEHAVIOUR_SCENARIOS for seed in range(seeds)
+            for governed in (False, True)]
+
+
+def episode_pass(seeds: int, timers: Timers) -> dict[str, float]:
+    """One pass over every job; only ``run_episode`` is on the clock (and on the timers)."""
+    clock = time.perf_counter
+    timers.reset()
+    episode_s = 0.0
+    jobs = _jobs(seeds)
+    for name, seed, governed in jobs:
+        spec, cfg = build(name, variant_for_seed(seed))
+        governor = Governor.default() if governed else None
+        timers.active = True
+        t0 = clock()
+        try:
+            run_episode(spec, cfg, governor, seed, oracle=False)
+        finally:
+            episode_s += clock() - t0
+            timers.active = False
+    astar_s = timers.seconds["astar"]
+    return {
+        "episodes": len(jobs),
+        "episode_s": episode_s,
+        "episodes_per_s": len(jobs) / episode_s,
+        "astar_s": astar_s,
+        "episode_over_astar": episode_s / astar_s if astar_s > 0 else float("inf"),
+        "astar_calls_per_episode": timers.calls["astar"] / len(jobs),
+        "astar_share": astar_s / episode_s,
+        "alternatives_share": timers.seconds["alternatives"] / episode_s,
+        "alternatives_calls_per_episode": timers.calls["alternatives"] / len(jobs),
+        "local_share": timers.seconds["local"] / episode_s,
+        "local_calls_per_episode": timers.calls["local"] / len(jobs),
+    }
+
+
+def time_taxonomy(seeds: int = TAXONOMY_SEEDS) -> tuple[float, int, int]:
+    """Wall time of ``run_all(seeds)`` then ``table(...)``, serially; and rows holding / rows."""
+    from embodied.taxonomy import run_all, table
+    t0 = time.perf_counter()
+    results = run_all(seeds)
+    t = table(results, seeds)
+    elapsed = time.perf_counter() - t0
+    return elapsed, sum(r["holds"] for r in t["rows"]), len(t["rows"])
+
+
+def profile_pass(seeds: int, top: int = 20) -> str:
+    """cProfile one uninstrumented pass; the top entries by tottime as text."""
+    jobs = _jobs(seeds)
+    built = [(build(n, variant_for_seed(s)), s, g) for n, s, g in jobs]
+    prof = cProfile.Profile()
+    for (spec, cfg), seed, governed in built:
+        governor = Governor.default() if governed else None
+        prof.enable()
+        run_episode(spec, cfg, governor, seed, oracle=False)
+        prof.disable()
+    out = io.StringIO()
+    stats = pstats.Stats(prof, stream=out)
+    stats.sort_stats("tottime").print_stats(top)
+    return f"{len(jobs)} episodes\n" + out.getvalue()
+
+
+def write_json(path: str | os.PathLike, figures: dict[str, dict[str, Any]]) -> None:
+    """Write ``figures`` atomically: a temp file beside ``path``, then ``os.replace``."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "w") as f:
+            json.dump(figures, f, indent=2)
+            f.write("\n")
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n", 1)[0])
+    ap.add_argument("--quick", action="store_true",
+                    help="smoke run: fewer repeats and seeds, skip the 20-seed taxonomy")
+    ap.add_argument("--json", metavar="FILE", help="also write the figures as JSON (one object per area)")
+    ap.add_argument("--repeats", type=int, default=None, help="passes over the episodes (default 5, quick 2)")
+    ap.add_argument("--seeds", type=int, default=None, help="seeds per scenario and mode (default 5, quick 2)")
+    ap.add_argument("--profile", type=int, default=0, metavar="N",
+                    help="also cProfile N seeds of every scenario and print the top entries by tottime")
+    args = ap.parse_args(argv)
+    repeats = args.repeats or (2 if args.quick else 5)
+    seeds = args.seeds or (2 if args.quick else 5)
+    if repeats < 1 or seeds < 1:
+        ap.error("--repeats and --seeds must be >= 1")
+
+    print(f"# python {platform.python_version()} on {platform.machine()}, {os.cpu_count()} CPUs; "
+          f"{len(BEHAVIOUR_SCENARIOS)} scenarios x {seeds} seeds x naive/governed, {repeats} repeats")
+    timers = Timers()
+    passes = []
+    with instrumented(timers):
+        episode_pass(1, timers)                      # warm-up (imports, caches), not reported
+        for _ in range(repeats):
+            passes.append(episode_pass(seeds, timers))
+    med = {k: statistics.median(p[k] for p in passes) for k in passes[0]}
+
+    grid: dict[str, Any] = {
+        "episodes_per_s": round(med["episodes_per_s"], 2),
+        "episode_over_astar": round(med["episode_over_astar"], 3),
+        "taxonomy_20_seeds_s": None,
+        "astar_calls_per_episode": round(med["astar_calls_per_episode"], 2),
+    }
+    print(f"grid.episodes_per_s {med['episodes_per_s']:.1f}  "
+          f"({int(med['episodes'])} episodes per repeat, {med['episode_s']:.2f} s)")
+    verdict = "ok" if med["episode_over_astar"] <= EPISODE_OVER_ASTAR_TARGET else "ABOVE TARGET"
+    print(f"grid.episode_over_astar {med['episode_over_astar']:.2f} "
+          f"(target <= {EPISODE_OVER_ASTAR_TARGET:.1f}) {verdict}")
+    print(f"grid.astar_calls_per_episode {med['astar_calls_per_episode']:.1f}")
+    print(f"grid.astar_share {100 * med['astar_share']:.1f}% of episode time in GridPlanner.plan")
+    print(f"grid.alternatives_share {100 * med['alternatives_share']:.1f}% in GridPlanner.alternatives "
+          f"(incl. its plan calls; {med['alternatives_calls_per_episode']:.1f} calls per episode)")
+    print(f"grid.local_share {100 * med['local_share']:.1f}% in LocalPlanner.alternatives "
+          f"({med['local_calls_per_episode']:.1f} calls per episode; not A*)")
+    if repeats > 1:
+        spread = [p["episode_over_astar"] for p in passes]
+        print(f"# episode_over_astar over repeats: min {min(spread):.2f} max {max(spread):.2f}")
+
+    if not args.quick:
+        elapsed, held, rows = time_taxonomy()
+        grid["taxonomy_20_seeds_s"] = round(elapsed, 2)
+        verdict = "ok" if elapsed < TAXONOMY_SECONDS_TARGET else "ABOVE TARGET"
+        print(f"grid.taxonomy_20_seeds_s {elapsed:.1f} (target < {TAXONOMY_SECONDS_TARGET:.0f}) {verdict}  "
+              f"(serial; rows holding {held}/{rows})")
+    else:
+        print("grid.taxonomy_20_seeds_s skipped (--quick)")
+
+    if args.profile:
+        print(f"\n# cProfile, top entries by tottime ({args.profile} seeds)")
+        print(profile_pass(args.profile))
+
+    if args.json:
+        write_json(args.json, {"grid": grid})
+        print(f"# wrote {args.json}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
