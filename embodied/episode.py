@@ -21,7 +21,7 @@ from .executors import GridExecutor
 from .geometry import DELTAS, directions, turn_ticks
 from .governor import Governor
 from .summary import path_length, summarize, true_cost_of
-from .trace import make_record
+from .trace import add_derived, make_record
 
 Cell = tuple[int, int]
 
@@ -118,6 +118,7 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         agent.after_step(decision, result.pos, result.heading, result.moved, result.energy)
         new_cells, entered = agent.beliefs.observe(agent.pos, t + 1)
         rec = make_record(t, decision, result, agent, float(dist[result.pos]), entered, len(new_cells))
+        add_derived(records[-1] if records else None, rec)
         records.append(rec)
         bank.update(rec)
         reached = result.pos in agent.goals

@@ -4,8 +4,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from .detectors.base import OPPOSITE, changes, first_step_flips
-from .detectors.planning import prefix_edit
+from .detectors.base import OPPOSITE, changes
 from .energy import true_cost
 
 DIAGONAL = {"NE", "SE", "SW", "NW"}
@@ -57,7 +56,6 @@ def summarize(records: list[dict[str, Any]], reached: bool, detectors: dict[str,
     mismatch = [(r["local_first"] is not None and r["global_first"] is not None and r["local_first"] != r["global_first"])
                 or (r["memfree_first"] is not None and r["first"] is not None and r["memfree_first"] != r["first"])
                 for r in records]
-    edits = [prefix_edit(a, b, 4) for a, b in zip(records, records[1:])]
     moves_dirs = [r["dir"] for r in records if r["moved"]]
     reversals = sum(OPPOSITE.get(a) == b for a, b in zip(moves_dirs, moves_dirs[1:]))
     route = [r["route_class"] or None for r in records]
@@ -76,9 +74,9 @@ def summarize(records: list[dict[str, Any]], reached: bool, detectors: dict[str,
             "compute_per_m": round(astar_calls / metres, 4) if metres else None,
         },
         "metrics": {
-            "flip_rate": round(sum(first_step_flips(records)) * 20.0 / max(ticks, 1), 4),
+            "flip_rate": round(sum(r["flip"] for r in records) * 20.0 / max(ticks, 1), 4),
             "mismatch_persistence": _window_max(mismatch, 50),
-            "prefix_edit_rate": sum(1 for e in edits if e),
+            "prefix_edit_rate": sum(1 for r in records if r["prefix_edit"]),
             "meander_index": round(turns / metres, 4) if metres else None,
             "freeze_ticks": _window_max([not r["moved"] for r in records], 20),
             "detour_inflation": round(100.0 * (length - oracle_len) / oracle_len, 3) if oracle_len and reached else None,

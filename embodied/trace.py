@@ -15,6 +15,10 @@ Fields (directions are names such as "N", "SE"; costs are in cost units):
     hunger, risk_weight, energy, pred_energy, ice, dist (true distance to
     the goal after the tick [cells]), memfree_first, memfree_len, plan_len,
     target (a lure the agent heads for, if any).
+
+Derived from the record before (``add_derived``): flip (the first step changed
+other than by following the plan) and prefix_edit (normalised Levenshtein
+distance between consecutive plan prefixes, or null).
 """
 from __future__ import annotations
 
@@ -89,6 +93,55 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
         "memfree_first": _name(decision.memory_free_first), "memfree_len": decision.memory_free_len,
         "plan_len": decision.plan_len, "target": list(decision.target) if decision.target else None,
     }
+
+
+def _levenshtein(a: list, b: list) -> int:
+    prev = list(range(len(b) + 1))
+    for i, x in enumerate(a, 1):
+        cur = [i]
+        for j, y in enumerate(b, 1):
+            cur.append(min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (x != y)))
+        prev = cur
+    return prev[-1]
+
+
+PREFIX_STEPS = 4
+
+
+def prefix_edit(prev: dict[str, Any], rec: dict[str, Any], k: int = PREFIX_STEPS) -> float | None:
+    """Normalised Levenshtein distance between consecutive plan prefixes of ``k`` steps.
+
+    The previous prefix is advanced by the move just made, so following a plan
+    is not an edit. Steps are directions, so nothing depends on coordinates.
+    """
+    a, b = prev["prefix_dirs"], rec["prefix_dirs"]
+    if a and prev["moved"] and a[0] == prev["dir"]:
+        a = a[1:]
+    if not a or not b:
+        return None
+    a, b = a[:k], b[:k]
+    if a == b:
+        return 0.0
+    return _levenshtein(a, b) / max(len(a), len(b))
+
+
+def first_step_flip(prev: dict[str, Any] | None, rec: dict[str, Any]) -> bool:
+    """Did the chosen first step change other than by following the plan?
+
+    After a move the expected first step is the previous plan's second step;
+    after a turn or an idle tick it is the previous first step.
+    """
+    if prev is None or rec["first"] is None:
+        return False
+    dirs = prev["prefix_dirs"]
+    expected = (dirs[1] if len(dirs) > 1 else None) if prev["moved"] else (dirs[0] if dirs else None)
+    return expected is not None and rec["first"] != expected
+
+
+def add_derived(prev: dict[str, Any] | None, rec: dict[str, Any]) -> None:
+    """Add the fields computed from the record before: ``flip`` and ``prefix_edit``."""
+    rec["flip"] = first_step_flip(prev, rec)
+    rec["prefix_edit"] = None if prev is None else prefix_edit(prev, rec)
 
 
 def write_jsonl(path: str | os.PathLike, records: Iterable[dict[str, Any]]) -> None:

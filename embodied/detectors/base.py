@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections import deque
-from typing import Any, ClassVar
+from typing import Any, Callable, ClassVar
 
 OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E", "NE": "SW", "SW": "NE", "NW": "SE", "SE": "NW"}
 
@@ -21,6 +21,8 @@ class Detector:
     """Base class; subclasses set ``name`` and ``window`` and implement ``check``."""
 
     name: ClassVar[str] = "detector"
+    #: Per-record counts kept over the window in O(1) (``self.sums``), for cheap guards.
+    counters: ClassVar[dict[str, Callable[[dict[str, Any]], float]]] = {}
     window: int = 10
 
     def __post_init__(self) -> None:
@@ -28,10 +30,11 @@ class Detector:
 
     def reset(self) -> None:
         self.buffer: deque = deque(maxlen=self.window)
+        self._values: deque = deque(maxlen=self.window)
+        self.sums = dict.fromkeys(self.counters, 0.0)
         self.events: list[dict[str, Any]] = []
         self._active = False
         self._quiet = 0
-        self.state: dict[str, Any] = {}
 
     @property
     def fired(self) -> bool:
@@ -39,8 +42,18 @@ class Detector:
 
     def update(self, rec: dict[str, Any]) -> bool:
         """Feed one record; return True while the condition holds."""
+        if self.counters:
+            if len(self._values) == self.window:
+                for key, v in zip(self.counters, self._values[0]):
+                    self.sums[key] -= v
+            values = tuple(float(fn(rec)) for fn in self.counters.values())
+            for key, v in zip(self.counters, values):
+                self.sums[key] += v
+            self._values.append(values)
         self.buffer.append(rec)
-        hit = self.check(rec) if len(self.buffer) >= self.min_records() else None
+        hit = None
+        if len(self.buffer) >= self.min_records() and self.guard():
+            hit = self.check(rec)
         if hit:
             if not self._active:
                 self.events.append({"t": rec["t"], **hit})
@@ -53,6 +66,10 @@ class Detector:
 
     def min_records(self) -> int:
         return self.window
+
+    def guard(self) -> bool:
+        """A cheap necessary condition; ``check`` runs only when it holds."""
+        return True
 
     def check(self, rec: dict[str, Any]) -> dict[str, Any] | None:
         raise NotImplementedError
@@ -73,17 +90,8 @@ class Detector:
 
 
 def first_step_flips(records: list[dict[str, Any]]) -> list[bool]:
-    """Per record: did the chosen first step change other than by following the plan?
-
-    After a move the expected first step is the previous plan's second step;
-    after a turn or an idle tick it is the previous first step.
-    """
-    out = [False]
-    for prev, rec in zip(records, records[1:]):
-        dirs = prev["prefix_dirs"]
-        expected = (dirs[1] if len(dirs) > 1 else None) if prev["moved"] else (dirs[0] if dirs else None)
-        out.append(rec["first"] is not None and expected is not None and rec["first"] != expected)
-    return out
+    """Per record: the ``flip`` field (see ``embodied.trace.first_step_flip``)."""
+    return [r["flip"] for r in records]
 
 
 def changes(seq: list, mask: list[bool] | None = None) -> int:

@@ -18,14 +18,17 @@ class FlipFlop(Detector):
     """
 
     name = "flip_flop"
+    counters = {"flip_tie": lambda r: r["flip"] and r["near_tie"]}
     window: int = 8
     min_change_rate: float = 0.5
     max_progress: float = 1.0
 
+    def guard(self):
+        return self.sums["flip_tie"] >= self.min_change_rate * (self.window - 1) and self.progress() <= self.max_progress
+
     def check(self, rec):
         f = self.firsts()
-        flips = self.flips()
-        rate = sum(fl and r["near_tie"] for fl, r in zip(flips, self.buffer)) / (len(f) - 1)
+        rate = sum(r["flip"] and r["near_tie"] for r in list(self.buffer)[1:]) / (len(f) - 1)
         abab = any(f[i] is not None and f[i] == f[i - 2] and f[i - 1] == f[i - 3] and f[i] != f[i - 1]
                    for i in range(3, len(f)))
         prog = self.progress()
@@ -43,9 +46,13 @@ class TieBreakThrash(Detector):
     """
 
     name = "tie_break_thrash"
+    counters = {"flip_tie": lambda r: r["flip"] and r["near_tie"]}
     window: int = 16
     min_flips: int = 4
     min_run: int = 2
+
+    def guard(self):
+        return self.sums["flip_tie"] >= self.min_flips
 
     def check(self, rec):
         flips = [fl and r["near_tie"] for fl, r in zip(self.flips(), self.buffer)]
@@ -61,9 +68,13 @@ class CorridorThrashing(Detector):
     with shallow penetration: fewer than ``min_depth`` moves between switches."""
 
     name = "corridor_thrashing"
+    counters = {"near_tie": lambda r: r["near_tie"]}
     window: int = 12
     min_alternations: int = 3
     min_depth: int = 2
+
+    def guard(self):
+        return self.sums["near_tie"] >= self.min_alternations
 
     def check(self, rec):
         recs = list(self.buffer)
@@ -135,6 +146,11 @@ class MyopicPingPong(Detector):
     lag: int = 3
     max_progress: float = 3.0
     max_reveal_rate: float = 0.5
+    counters = {"revealed": lambda r: r["revealed"], "moved": lambda r: r["moved"]}
+
+    def guard(self):
+        return (self.sums["revealed"] <= self.max_reveal_rate * len(self.buffer)
+                and self.sums["moved"] >= 2 * self.min_reversals and self.progress() <= self.max_progress)
 
     def check(self, rec):
         recs = list(self.buffer)

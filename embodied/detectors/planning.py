@@ -7,57 +7,34 @@ import statistics
 from .base import Detector
 
 
-def levenshtein(a: list, b: list) -> int:
-    prev = list(range(len(b) + 1))
-    for i, x in enumerate(a, 1):
-        cur = [i]
-        for j, y in enumerate(b, 1):
-            cur.append(min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (x != y)))
-        prev = cur
-    return prev[-1]
-
-
-def prefix_edit(prev: dict, rec: dict, k: int) -> float | None:
-    """Normalised Levenshtein distance between consecutive plan prefixes of ``k`` steps.
-
-    The previous prefix is advanced by the move just made, so following a plan
-    is not an edit. Steps are directions, so nothing depends on coordinates.
-    """
-    a, b = prev.get("prefix_dirs"), rec.get("prefix_dirs")
-    if a and prev["moved"] and a[0] == prev["dir"]:
-        a = a[1:]
-    if not a or not b:
-        return None
-    a, b = a[:k], b[:k]
-    n = max(len(a), len(b))
-    return levenshtein(a, b) / n if n else 0.0
-
-
 @dataclasses.dataclass
 class PlanChurn(Detector):
     """Frequent replans that rewrite the plan prefix for a negligible gain.
 
     Fires when ``window`` ticks hold at least ``min_replans`` replans, the mean
-    prefix-edit fraction over the first ``prefix_steps`` steps is at least
+    prefix-edit fraction over the first four steps (trace field prefix_edit) is at least
     ``min_edit``, and at least ``min_negligible`` of the edits gained less than
     ``delta_rel`` of the plan's cost.
     """
 
     name = "plan_churn"
+    counters = {"replanned": lambda r: r["replanned"], "edit": lambda r: bool(r["prefix_edit"])}
     window: int = 10
     min_replans: int = 6
-    prefix_steps: int = 4
     min_edit: float = 0.3
     delta_rel: float = 0.05
     min_negligible: float = 0.6
+
+    def guard(self):
+        return self.sums["replanned"] >= self.min_replans and self.sums["edit"] >= 1
 
     def check(self, rec):
         recs = list(self.buffer)
         replans = sum(r["replanned"] for r in recs)
         edits, negligible = [], 0
-        for a, b in zip(recs, recs[1:]):
-            e = prefix_edit(a, b, self.prefix_steps)
-            if e is None or e == 0:
+        for b in recs[1:]:
+            e = b["prefix_edit"]
+            if not e:
                 continue
             edits.append(e)
             gain = b["gain"]
@@ -82,9 +59,13 @@ class OptimalityCompulsion(Detector):
     """
 
     name = "optimality_compulsion"
+    counters = {"switched": lambda r: r["switched"]}
     window: int = 20
     min_switches: int = 4
     delta_rel: float = 0.01
+
+    def guard(self):
+        return self.sums["switched"] >= self.min_switches
 
     def check(self, rec):
         gains = [r["gain"] / max(r["chosen_cost"], 1e-9) for r in self.buffer

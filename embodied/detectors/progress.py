@@ -13,10 +13,14 @@ class Perseveration(Detector):
     other only, never to fixed coordinates."""
 
     name = "perseveration"
+    counters = {"moved": lambda r: r["moved"]}
     window: int = 16
     max_period: int = 3
     min_cycles: int = 2
     max_progress: float = 1.0
+
+    def guard(self):
+        return self.sums["moved"] >= 2 * (self.min_cycles + 1) and self.progress() <= self.max_progress
 
     def check(self, rec):
         pos = [tuple(r["pos"]) for r in self.buffer if r["moved"]]
@@ -48,6 +52,7 @@ class FutileSearch(Detector):
     """
 
     name = "futile_search"
+    counters = {"moved": lambda r: r["moved"]}
     window: int = 16
     max_progress: float = 3.0
     min_turns_per_m: float = 0.8
@@ -55,6 +60,9 @@ class FutileSearch(Detector):
     min_swings: int = 2
     min_energy_gap: float = 8.0
     cell_size: float = 0.5
+
+    def guard(self):
+        return self.sums["moved"] >= len(self.buffer) / 2 and self.progress() <= self.max_progress
 
     def check(self, rec):
         recs = list(self.buffer)

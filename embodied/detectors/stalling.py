@@ -12,9 +12,13 @@ class Paralysis(Detector):
     within ``lam`` of the best step (``c_idle <= min(c_A, c_B) + lambda``) under a near-tie."""
 
     name = "paralysis"
+    counters = {"idle": lambda r: r["action"] == "idle"}
     window: int = 6
     lam: float = 1.0
     min_tie_share: float = 0.5
+
+    def guard(self):
+        return self.sums["idle"] == len(self.buffer)
 
     def check(self, rec):
         recs = list(self.buffer)
@@ -36,10 +40,14 @@ class Hypervigilance(Detector):
     """Planning dominates execution under frequent near-ties with negligible progress."""
 
     name = "hypervigilance"
+    counters = {"near_tie": lambda r: r["near_tie"]}
     window: int = 8
     min_ratio: float = 3.0
     min_tie_share: float = 0.5
     max_progress: float = 1.0
+
+    def guard(self):
+        return self.sums["near_tie"] >= self.min_tie_share * len(self.buffer) and self.progress() <= self.max_progress
 
     def check(self, rec):
         recs = list(self.buffer)
@@ -59,8 +67,12 @@ class ExplorationParalysis(Detector):
     (``c_idle <= c_frontier + lambda``), with unknown cells left and the goal not yet reached."""
 
     name = "exploration_paralysis"
+    counters = {"moved": lambda r: r["moved"]}
     window: int = 6
     lam: float = 1.0
+
+    def guard(self):
+        return self.sums["moved"] == 0 and self.buffer[-1]["unknown"] > 0
 
     def check(self, rec):
         recs = list(self.buffer)
