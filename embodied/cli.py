@@ -52,18 +52,24 @@ def _prepare_file(path: str, force: bool) -> Path:
     return p
 
 
-def _prepare_dir(path: str, force: bool) -> Path:
+def _check_dir(path: str, force: bool, option: str = "--out") -> Path:
+    """Refuse an output directory that cannot be used, before any work starts."""
     p = Path(path)
     if p.exists() and not p.is_dir():
-        raise CliError(f"--out: {path!r} exists and is not a directory")
+        raise CliError(f"{option}: {path!r} exists and is not a directory")
     if p.exists() and any(p.iterdir()) and not force:
-        raise CliError(f"--out: directory {path!r} is not empty (use --force to write into it)")
+        raise CliError(f"{option}: directory {path!r} is not empty (use --force to write into it)")
+    existing = next((q for q in [p, *p.parents] if q.exists()), Path("."))
+    if not os.access(existing, os.W_OK):
+        raise CliError(f"{option}: {str(existing)!r} is not writable")
+    return p
+
+
+def _make_dir(p: Path, option: str = "--out") -> Path:
     try:
         p.mkdir(parents=True, exist_ok=True)
     except OSError as e:
-        raise CliError(f"--out: cannot create {path!r} ({e.strerror})") from None
-    if not os.access(p, os.W_OK):
-        raise CliError(f"--out: {path!r} is not writable")
+        raise CliError(f"{option}: cannot create {str(p)!r} ({e.strerror})") from None
     return p
 
 
@@ -72,6 +78,8 @@ def _json_file(path: str, what: str) -> Any:
         return json.loads(Path(path).read_text())
     except FileNotFoundError:
         raise CliError(f"{what}: file {path!r} not found") from None
+    except UnicodeDecodeError:
+        raise CliError(f"{what}: {path!r} is not UTF-8 text") from None
     except json.JSONDecodeError as e:
         raise CliError(f"{what}: {path!r} is not valid JSON (line {e.lineno}, column {e.colno}: {e.msg})") from None
     except OSError as e:
@@ -106,8 +114,9 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise CliError(f"--agent: {args.agent!r} must hold a JSON object of settings")
         cfg = AgentConfig.from_dict({**cfg.to_dict(), **overrides})
     governor = _governor(args.governor)
-    out = _prepare_dir(args.out, args.force)
+    out = _check_dir(args.out, args.force)
     ep = run_episode(spec, cfg, governor, args.seed)
+    _make_dir(out)
     write_jsonl(out / "trace.jsonl", ep.records)
     _write_atomic(out / "summary.json", json.dumps(ep.summary, indent=1))
     _write_atomic(out / "arena.json", dumps(spec))
@@ -159,20 +168,27 @@ def cmd_taxonomy(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise CliError(f"--workers: expected a positive integer, got {args.workers}")
     path = _prepare_file(args.out, args.force)
-    traces = _prepare_dir(args.traces, args.force) if args.traces else None
+    traces = _check_dir(args.traces, args.force, "--traces") if args.traces else None
     results = run_all(args.seeds, args.workers)
     t = table(results, args.seeds, args.physics)
     _write_atomic(path, json.dumps(t, indent=1))
     if traces is not None:
-        write_traces(results, traces)
+        write_traces(results, _make_dir(traces, "--traces"))
     print(format_table(t))
     print(f"wrote {path}" + (f"; traces under {traces}" if traces else ""))
     return 0
 
 
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors (``embodied: error: ...``, exit code 2)."""
+
+    def error(self, message: str) -> None:
+        self.exit(2, f"embodied: error: {message}\n")
+
+
 def parser() -> argparse.ArgumentParser:
-    p = argparse.ArgumentParser(prog="embodied", description="Algorithmic neuroses in embodied navigation.")
-    sub = p.add_subparsers(dest="command", required=True)
+    p = _Parser(prog="embodied", description="Algorithmic neuroses in embodied navigation.")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
     r = sub.add_parser("run", help="run one episode")
     r.add_argument("--arena", help="a .txt ASCII map or a .json arena")
     r.add_argument("--scenario", help="a catalogue scenario (see `embodied scenarios`)")

@@ -240,18 +240,12 @@ def test_round_trip_with_explicit_goal_subset():
     same_arena(spec, from_dict(to_dict(spec)))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "to_dict writes the start-heading character (^ > v <) over the start cell, so a JSON "
-    "'start' on a non-free cell (here ice) comes back as a free cell with default truth"))
 def test_round_trip_start_on_ice():
     spec = from_dict({"map": ["~.F"], "start": [0, 0], "start_heading": "E"})
     assert spec.kinds[0, 0] == KINDS["ice"]
     same_arena(spec, from_dict(to_dict(spec)))
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "to_dict writes 'F' on every goal cell that is not F/x, so a JSON goal on a free cell "
-    "comes back as a food cell (kinds change)"))
 def test_round_trip_goal_on_free_cell():
     spec = from_dict({"map": ["S..", "..."], "goals": [[1, 2]]})
     assert spec.kinds[1, 2] == KINDS["free"]
@@ -358,10 +352,7 @@ BAD_JSON = [
                  "perturbations[0].weight", id="weight-drift-unknown-weight"),
     pytest.param({"map": GOOD, "start_heading": 3}, "start_heading", id="start-heading-int"),
     pytest.param({"map": GOOD, "start_heading": None}, "start_heading", id="start-heading-null"),
-    pytest.param({"map": GOOD, "start_heading": "Q"}, "start_heading", id="start-heading-unknown-name",
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "from_dict passes on geometry.heading_from_name's message, which says "
-                     "'heading: ...' and never names the field 'start_heading'"))),
+    pytest.param({"map": GOOD, "start_heading": "Q"}, "start_heading", id="start-heading-unknown-name"),
     pytest.param({"map": GOOD, "start": [1]}, "start", id="start-not-pair"),
     pytest.param({"map": GOOD, "start": [5, 0]}, "start", id="start-out-of-bounds"),
     pytest.param({"map": GOOD, "goals": [[0, 1, 2]]}, "goals", id="goals-not-pairs"),
@@ -379,10 +370,6 @@ def test_from_dict_errors_are_one_line_and_name_the_field(data, field):
     one_line_error(e, field)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "ArenaSpec.__post_init__ converts start/goals with int() before validate() runs, so "
-    "non-integer cells are silently truncated ([1.7, 0] -> (1, 0), true -> 1) instead of "
-    "rejected by _check_cell"))
 @pytest.mark.parametrize("field, value", [("start", [1.7, 0]), ("start", [True, 0]), ("goals", [[2.5, 2]])])
 def test_non_integer_cells_are_rejected(field, value):
     with pytest.raises(ArenaError) as e:
@@ -390,10 +377,6 @@ def test_non_integer_cells_are_rejected(field, value):
     one_line_error(e, field)
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "ArenaSpec.__post_init__ calls int() on start before validate(), so a string coordinate "
-    "raises a bare ValueError (\"invalid literal for int()\") that is not an ArenaError and does "
-    "not name the field"))
 def test_string_start_coordinate_is_an_arena_error():
     with pytest.raises(ArenaError) as e:
         from_dict({"map": GOOD, "start": ["a", 0]})

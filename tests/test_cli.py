@@ -249,14 +249,8 @@ def test_run_governor_string_parameter(tmp_path, small_txt):
 
 
 @pytest.mark.parametrize("levers", [
-    pytest.param({"progress_quota": {"window": 2.5}}, id="float-for-integer-window", marks=pytest.mark.xfail(
-        strict=True, reason="Governor.from_config accepts any non-negative number for integer lever "
-                            "parameters; window=2.5 then crashes the episode with an uncaught TypeError "
-                            "(list index) and a traceback, exit code 1")),
-    pytest.param({"commitment": {"commit_steps": float("inf")}}, id="infinite-commit-steps",
-                 marks=pytest.mark.xfail(strict=True, reason=(
-                     "Governor.from_config rejects NaN (value != value) and negatives but lets "
-                     "Infinity through; the run proceeds and exits 0"))),
+    pytest.param({"progress_quota": {"window": 2.5}}, id="float-for-integer-window"),
+    pytest.param({"commitment": {"commit_steps": float("inf")}}, id="infinite-commit-steps"),
     pytest.param({"commitment": {"commit_steps": -1}}, id="negative"),
     pytest.param({"commitment": {"commit_steps": True}}, id="bool"),
     pytest.param({"commitment": {"commit_steps": "3"}}, id="string-for-number"),
@@ -270,9 +264,6 @@ def test_run_governor_bad_parameter_values(tmp_path, small_txt, capsys, levers):
     error_line(capsys, "governor")
 
 
-@pytest.mark.xfail(strict=True, reason=(
-    "cli._json_file does not catch UnicodeDecodeError; main() catches it as a ValueError and prints "
-    "the bare codec message, which names neither --governor nor the file"))
 def test_run_governor_file_not_utf8(tmp_path, small_txt, capsys):
     gov = tmp_path / "gov.json"
     gov.write_bytes(b"\xff\xfe{}")

@@ -121,8 +121,8 @@ def from_dict(data: Any, name: str = "json") -> ArenaSpec:
             raise ArenaError(f"arena {name!r}: start_heading: expected one of {', '.join(NAMES)}, got {h!r}")
         try:
             extra["start_heading"] = heading_from_name(h)
-        except ValueError as e:
-            raise ArenaError(f"arena {name!r}: {e}") from None
+        except ValueError:
+            raise ArenaError(f"arena {name!r}: start_heading: expected one of {', '.join(NAMES)}, got {h!r}") from None
     for group in ("truth", "belief"):
         layers = data.get(group, {})
         if not isinstance(layers, dict):
@@ -141,27 +141,24 @@ def from_dict(data: Any, name: str = "json") -> ArenaSpec:
 
 
 def to_dict(spec: ArenaSpec) -> dict[str, Any]:
-    """The JSON form of an arena; truth layers are written only where they differ from the kinds' defaults."""
+    """The JSON form of an arena; truth layers are written only where they differ from the kinds' defaults.
+
+    The start is drawn in the map when it lies on a free cell with a compass
+    heading; otherwise ``start`` is written explicitly. ``goals`` is written when
+    it differs from the map's F and x cells.
+    """
     start_char = {0: "^", 2: ">", 4: "v", 6: "<"}
-    rows = []
-    for r in range(spec.shape[0]):
-        chars = []
-        for c in range(spec.shape[1]):
-            kind = next(k for k, v in KINDS.items() if v == spec.kinds[r, c])
-            chars.append(KIND_CHAR[kind])
-        rows.append(chars)
-    for g in spec.goals:
-        if rows[g[0]][g[1]] not in "Fx":
-            rows[g[0]][g[1]] = "F"
-    explicit_start = spec.start_heading not in start_char
-    if not explicit_start:
+    names = {v: k for k, v in KINDS.items()}
+    rows = [[KIND_CHAR[names[int(k)]] for k in row] for row in spec.kinds]
+    drawn = spec.start_heading in start_char and spec.kinds[spec.start] == KINDS["free"]
+    if drawn:
         rows[spec.start[0]][spec.start[1]] = start_char[spec.start_heading]
     out: dict[str, Any] = {"name": spec.name, "map": ["".join(r) for r in rows]}
-    derived_goals = [tuple(v) for v in np.argwhere(np.isin(spec.kinds, [KINDS["food"], KINDS["poison"]]))]
-    if sorted(derived_goals) != sorted(spec.goals) or explicit_start:
-        out["goals"] = [list(g) for g in spec.goals]
-    if explicit_start:
+    if not drawn:
         out["start"] = list(spec.start)
+    derived_goals = [tuple(int(v) for v in rc) for rc in np.argwhere(np.isin(spec.kinds, [KINDS["food"], KINDS["poison"]]))]
+    if sorted(derived_goals) != sorted(spec.goals):
+        out["goals"] = [list(g) for g in spec.goals]
     out["start_heading"] = NAMES[spec.start_heading]
     truth = {k: v.tolist() for k, v in spec.truth.items()
              if not np.array_equal(v, default_truth_layer(spec.kinds, k))}

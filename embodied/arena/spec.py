@@ -83,6 +83,12 @@ class ArenaSpec:
 
     def __post_init__(self) -> None:
         self.kinds = np.asarray(self.kinds, dtype=np.int64)
+        shape = self.kinds.shape if self.kinds.ndim == 2 else (0, 0)
+        _check_cell(self.name, "start", self.start, shape)
+        if not isinstance(self.goals, (list, tuple)):
+            _fail(self.name, f"goals: expected a list of [row, col], got {self.goals!r}")
+        for g in self.goals:
+            _check_cell(self.name, "goals", g, shape)
         self.start = tuple(int(v) for v in self.start)
         self.goals = [tuple(int(v) for v in g) for g in self.goals]
         for key in TRUTH_LAYERS:

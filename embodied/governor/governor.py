@@ -7,6 +7,7 @@ calls "governed": every lever of the taxonomy at its default parameters.
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 from .base import Context, Lever
@@ -57,8 +58,14 @@ class Governor:
                 if isinstance(default, str):
                     if not isinstance(value, str):
                         raise ValueError(f"governor.{name}.{key}: expected a string, got {value!r}")
-                elif isinstance(value, bool) or not isinstance(value, (int, float)) or value != value or value < 0:
-                    raise ValueError(f"governor.{name}.{key}: expected a non-negative number, got {value!r}")
+                    continue
+                number = not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
+                if isinstance(default, int) and not (number and float(value).is_integer() and 0 <= value <= 1e6):
+                    raise ValueError(f"governor.{name}.{key}: expected a non-negative integer, got {value!r}")
+                if not number or not 0 <= value <= 1e9:
+                    raise ValueError(f"governor.{name}.{key}: expected a finite non-negative number, got {value!r}")
+                if isinstance(default, int):
+                    params = {**params, key: int(value)}
             levers.append(LEVERS[name](**params))
         return cls(levers)
 
