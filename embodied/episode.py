@@ -8,6 +8,7 @@ no knobs); for arenas with fog it keeps the fog and the agent's sensing radius
 from __future__ import annotations
 
 import dataclasses
+import functools
 from collections import deque
 from typing import Any
 
@@ -28,11 +29,17 @@ Cell = tuple[int, int]
 
 def distance_map(spec: ArenaSpec, connectivity: int = 4) -> np.ndarray:
     """True shortest distance to the nearest goal in moves (inf where unreachable)."""
-    h, w = spec.shape
-    dist = np.full((h, w), np.inf)
     passable = spec.passable()
+    return _distance_map(passable.tobytes(), passable.shape, tuple(spec.goals), connectivity).copy()
+
+
+@functools.lru_cache(maxsize=256)
+def _distance_map(passable_bytes: bytes, shape: tuple[int, int], goals: tuple, connectivity: int) -> np.ndarray:
+    h, w = shape
+    passable = np.frombuffer(passable_bytes, dtype=bool).reshape(shape)
+    dist = np.full((h, w), np.inf)
     queue = deque()
-    for g in spec.goals:
+    for g in goals:
         dist[g] = 0
         queue.append(g)
     dirs = directions(connectivity)

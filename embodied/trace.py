@@ -17,8 +17,9 @@ Fields (directions are names such as "N", "SE"; costs are in cost units):
     target (a lure the agent heads for, if any).
 
 Derived from the record before (``add_derived``): flip (the first step changed
-other than by following the plan) and prefix_edit (normalised Levenshtein
-distance between consecutive plan prefixes, or null).
+other than by following the plan), prefix_edit (normalised Levenshtein
+distance between consecutive plan prefixes, or null), route_ref (the last
+non-zero route class) and route_flip (the route class changed against it).
 """
 from __future__ import annotations
 
@@ -36,7 +37,7 @@ def _name(d: int | None) -> str | None:
 
 
 def _num(x: float | None, nd: int = 4) -> float | None:
-    if x is None or not math.isfinite(x):
+    if x is None or x != x or x in (math.inf, -math.inf):
         return None
     return round(float(x), nd)
 
@@ -70,12 +71,14 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
         action = "bump"
     else:
         action = "turn"
-    goal = min(agent.goals, key=lambda g: abs(g[0] - ctx.pos[0]) + abs(g[1] - ctx.pos[1]))
+    goals = agent.goals
+    goal = next(iter(goals)) if len(goals) == 1 else min(
+        goals, key=lambda g: abs(g[0] - ctx.pos[0]) + abs(g[1] - ctx.pos[1]))
     return {
         "t": t, "pos": list(ctx.pos), "heading": _name(ctx.heading), "action": action,
         "dir": _name(decision.direction) if result.moved else None, "moved": result.moved,
         "turned": result.turned, "first": _name(chosen.direction) if chosen is not None else None,
-        "plans": plans, "prefix_dirs": [_name(d) for d in chosen.plan.directions()[:6]] if chosen else [],
+        "plans": plans, "prefix_dirs": [NAMES[d] for d in chosen.plan.directions(6)] if chosen else [],
         "replanned": decision.replanned, "switched": ctx.switched,
         "gain": _num(inc.score - chosen.score) if inc is not None and chosen is not None else None,
         "chosen_cost": _num(chosen.score) if chosen is not None else None,
@@ -139,9 +142,15 @@ def first_step_flip(prev: dict[str, Any] | None, rec: dict[str, Any]) -> bool:
 
 
 def add_derived(prev: dict[str, Any] | None, rec: dict[str, Any]) -> None:
-    """Add the fields computed from the record before: ``flip`` and ``prefix_edit``."""
+    """Add the fields computed from the record before: ``flip``, ``prefix_edit``,
+    ``route_ref`` (the last non-zero route class so far) and ``route_flip`` (the
+    route class changed against it)."""
     rec["flip"] = first_step_flip(prev, rec)
     rec["prefix_edit"] = None if prev is None else prefix_edit(prev, rec)
+    ref = prev["route_ref"] if prev is not None else 0
+    cls = rec["route_class"]
+    rec["route_flip"] = bool(cls and ref and cls != ref)
+    rec["route_ref"] = cls or ref
 
 
 def write_jsonl(path: str | os.PathLike, records: Iterable[dict[str, Any]]) -> None:

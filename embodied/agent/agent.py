@@ -87,10 +87,12 @@ class Agent:
     # ----------------------------------------------------------------- beliefs
     def _perturb(self, tick: int) -> None:
         b, cfg = self.beliefs, self.cfg
-        b.noise[:] = 1.0
-        for rows, cols, amp in self.jitter:
-            b.noise[rows, cols] = 1.0 + amp * self.rng.uniform(-1.0, 1.0, size=len(rows))
-        b.recency *= cfg.recency_decay
+        if self.jitter:
+            b.noise[:] = 1.0
+            for rows, cols, amp in self.jitter:
+                b.noise[rows, cols] = 1.0 + amp * self.rng.uniform(-1.0, 1.0, size=len(rows))
+        if cfg.recency_penalty:
+            b.recency *= cfg.recency_decay
         self._risk_raw *= cfg.threat_decay
         if cfg.threat_gain:
             for cue in self.cues:
@@ -140,14 +142,14 @@ class Agent:
             return planner, lure
         return self.planner, None
 
-    def _incumbent(self, cost: np.ndarray, target: Cell | None) -> Candidate | None:
+    def _incumbent(self, cost: np.ndarray, target: Cell | None, flat: list[float]) -> Candidate | None:
         inc = self.incumbent
         if inc is None or len(inc.cells) < 2 or inc.cells[0] != self.pos:
             return None
         end = inc.cells[-1]
         if (target is None and end not in self.goals) or (target is not None and end != target):
             return None
-        c = plan_cost(inc.cells, cost, self.planner.turn_cost, self.heading)
+        c = plan_cost(inc.cells, cost, self.planner.turn_cost, self.heading, flat)
         return Candidate(Plan(inc.cells, c), c)
 
     def _greedy_candidates(self) -> list[Candidate]:
@@ -183,12 +185,13 @@ class Agent:
             inc = None
         else:
             planner, target = self._target_planner(cost)
-            inc = self._incumbent(cost, target)
+            flat = cost.ravel().tolist()
+            inc = self._incumbent(cost, target, flat)
             new_on_plan = bool(new_cells) and inc is not None
             replanned = (cfg.replan_every_tick or cfg.accept_non_worse or inc is None
                          or not math.isfinite(inc.score) or new_on_plan or gov is not None)
             if replanned:
-                ctx.candidates = [Candidate(p, p.cost) for p in planner.alternatives(cost, self.pos, self.heading)]
+                ctx.candidates = [Candidate(p, p.cost) for p in planner.alternatives(cost, self.pos, self.heading, flat)]
             if self.local is not None and replanned:
                 local_cost = b.cost_map(self.pos, risk_weight=cfg.local_risk_weight, horizon=self.horizon)
                 ctx.local_candidates = [Candidate(p, p.cost) for p in self.local.alternatives(local_cost, self.pos)]
@@ -236,7 +239,7 @@ class Agent:
             if cfg.recency_penalty and direction is not None:
                 b.recency[chosen.first] += cfg.recency_penalty
         mf_first = mf_len = None
-        if b.memory.any() and cfg.memory_weight > 0 and cfg.policy == "plan":
+        if cfg.memory_weight > 0 and cfg.policy == "plan" and b.has_memory():
             mf = self.memory_free_plan()
             if mf is not None:
                 mf_first, mf_len = mf.first_direction(), len(mf.cells) - 1
@@ -306,4 +309,4 @@ class Agent:
     def _lay_trail(self) -> None:
         recent = [c for c, _ in self.visits.most_common()][: self.cfg.poison_trail]
         for c in recent:
-            self.beliefs.memory[c] = max(self.beliefs.memory[c], 3.0)
+            self.beliefs.lay_memory(c, 3.0)

@@ -33,8 +33,10 @@ class Beliefs:
         self.risk = np.zeros(shape)
         self._prior_risk = spec.belief.get("belief_risk")
         self.memory = spec.belief.get("memory", np.zeros(shape)).astype(float).copy()
+        self._memory_left = bool(self.memory.any())
         self.fear = spec.belief.get("fear")
         self.noise = np.ones(shape)
+        self.agent_jitter = any(p["type"] == "jitter" for p in spec.perturbations)
         self.recency = np.zeros(shape)
         self.last_seen = np.full(shape, -10)
         self.energy_scale = {"ice": 1.0}          # online identification (governor)
@@ -44,6 +46,7 @@ class Beliefs:
         self.mirage_visited: set[Cell] = set()
         self.risk_extra = 0.0                      # state-coupled weight above the base
         self.hunger = 0.0
+        self._unknown = int((~self.known).sum())
         self._set_known(self.known)
 
     def _set_known(self, mask: np.ndarray) -> None:
@@ -63,19 +66,25 @@ class Beliefs:
         """
         r = self.radius
         h, w = self.spec.shape
-        r0, r1, c0, c1 = max(0, pos[0] - r), min(h, pos[0] + r + 1), max(0, pos[1] - r), min(w, pos[1] + r + 1)
-        window = np.zeros(self.known.shape, dtype=bool)
-        window[r0:r1, c0:c1] = True
-        new = window & ~self.known
-        if new.any():
-            self.known |= new
-            self._set_known(new)
-        entered = int(np.count_nonzero(window & (self.last_seen < tick - 1)))
-        self.last_seen[window] = tick
-        return [tuple(int(v) for v in rc) for rc in np.argwhere(new)], entered
+        rows = slice(max(0, pos[0] - r), min(h, pos[0] + r + 1))
+        cols = slice(max(0, pos[1] - r), min(w, pos[1] + r + 1))
+        revealed: list[Cell] = []
+        if self._unknown:
+            hidden = ~self.known[rows, cols]
+            if hidden.any():
+                mask = np.zeros(self.known.shape, dtype=bool)
+                mask[rows, cols] = hidden
+                self.known |= mask
+                self._set_known(mask)
+                revealed = [tuple(int(v) for v in rc) for rc in np.argwhere(mask)]
+                self._unknown -= len(revealed)
+        seen = self.last_seen[rows, cols]
+        entered = int(np.count_nonzero(seen < tick - 1))
+        seen[:] = tick
+        return revealed, entered
 
     def unknown_count(self) -> int:
-        return int((~self.known).sum())
+        return self._unknown
 
     def frontier_mask(self) -> np.ndarray:
         """Known free cells next to an unknown cell."""
@@ -116,14 +125,24 @@ class Beliefs:
             energy = np.where(far, 1.0, energy)
             risk = np.where(far, 0.0, risk)
         cost = TIME_COST + energy + rw * risk
-        if mw and self.memory.any():
+        if mw and self.has_memory():
             cost = cost + mw * self.memory
         if cfg.uncertainty_penalty:
             pen = max(0.0, cfg.uncertainty_penalty * self.uncertainty_scale - self.uncertainty_credit)
             cost = cost + pen * ~self.known
-        if soft:
+        if soft and (self.agent_jitter or self.cfg.recency_penalty):
             cost = cost * self.noise + self.recency
         return np.where(self.blocked, np.inf, cost)
+
+    def has_memory(self) -> bool:
+        """Is any aversive memory left? (Memory only shrinks, except where a trail is laid.)"""
+        if self._memory_left:
+            self._memory_left = bool(self.memory.any())
+        return self._memory_left
+
+    def lay_memory(self, cell: Cell, value: float) -> None:
+        self.memory[cell] = max(self.memory[cell], value)
+        self._memory_left = True
 
     def mirage_lures(self) -> list[tuple[Cell, float]]:
         """Unvisited mirage cells and the value the agent expects to find there."""

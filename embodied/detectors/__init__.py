@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from .base import Detector
+from .base import Detector, WindowCounts
 from .beliefs import BeliefIncoherence, MetricMismatch, Phobia
 from .dithering import CorridorThrashing, FlipFlop, MyopicPingPong, PolicyOscillation, TieBreakThrash
 from .planning import OptimalityCompulsion, PlanChurn
@@ -26,9 +26,14 @@ class DetectorBank:
     def __init__(self, overrides: dict[str, dict[str, Any]] | None = None) -> None:
         overrides = overrides or {}
         self.detectors = {name: cls(**overrides.get(name, {})) for name, cls in DETECTORS.items()}
+        self.counts = WindowCounts()
 
-    def update(self, rec: dict[str, Any]) -> dict[str, bool]:
-        return {name: det.update(rec) for name, det in self.detectors.items()}
+    def update(self, rec: dict[str, Any]) -> None:
+        """Feed one record to every detector."""
+        counts = self.counts
+        counts.add(rec)
+        for det in self.detectors.values():
+            det.update(rec, counts)
 
     def report(self) -> dict[str, dict[str, Any]]:
         return {name: {"fired": det.fired, "events": det.events} for name, det in self.detectors.items()}

@@ -10,10 +10,49 @@ only after the condition has lapsed for a whole window.
 from __future__ import annotations
 
 import dataclasses
-from collections import deque
 from typing import Any, Callable, ClassVar
 
 OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E", "NE": "SW", "SW": "NE", "NW": "SE", "SE": "NW"}
+
+#: Per-record features that detectors count over their windows (see ``WindowCounts``).
+FEATURES: dict[str, Callable[[dict[str, Any]], float]] = {
+    "flip_tie": lambda r: r["flip"] and r["near_tie"],
+    "near_tie": lambda r: r["near_tie"],
+    "moved": lambda r: r["moved"],
+    "idle": lambda r: r["action"] == "idle",
+    "replanned": lambda r: r["replanned"],
+    "switched": lambda r: r["switched"],
+    "revealed": lambda r: r["revealed"],
+    "edit": lambda r: bool(r["prefix_edit"]),
+    "route_flip": lambda r: r["route_flip"],
+    "route_flip_tie": lambda r: r["route_flip"] and r["near_tie"],
+    "mismatch": lambda r: (r["local_first"] is not None and r["global_first"] is not None
+                           and r["local_first"] != r["global_first"]),
+}
+
+
+class WindowCounts:
+    """The records of an episode so far, with running totals of ``FEATURES``.
+
+    One instance is shared by all detectors of a bank: a record's features are
+    computed once, any window's count is O(1), and a detector builds its window
+    of records only when its cheap guard holds.
+    """
+
+    def __init__(self) -> None:
+        self.records: list[dict[str, Any]] = []
+        self.cum: dict[str, list[float]] = {k: [0.0] for k in FEATURES}
+
+    def add(self, rec: dict[str, Any]) -> None:
+        self.records.append(rec)
+        for key, fn in FEATURES.items():
+            c = self.cum[key]
+            c.append(c[-1] + fn(rec))
+
+    def last(self, key: str, n: int) -> float:
+        """Total of feature ``key`` over the last ``n`` records."""
+        c = self.cum[key]
+        return c[-1] - c[-1 - n]
 
 
 @dataclasses.dataclass
@@ -21,17 +60,15 @@ class Detector:
     """Base class; subclasses set ``name`` and ``window`` and implement ``check``."""
 
     name: ClassVar[str] = "detector"
-    #: Per-record counts kept over the window in O(1) (``self.sums``), for cheap guards.
-    counters: ClassVar[dict[str, Callable[[dict[str, Any]], float]]] = {}
     window: int = 10
 
     def __post_init__(self) -> None:
         self.reset()
 
     def reset(self) -> None:
-        self.buffer: deque = deque(maxlen=self.window)
-        self._values: deque = deque(maxlen=self.window)
-        self.sums = dict.fromkeys(self.counters, 0.0)
+        self._own_counts = WindowCounts()
+        self._counts = self._own_counts
+        self._n = 0
         self.events: list[dict[str, Any]] = []
         self._active = False
         self._quiet = 0
@@ -40,20 +77,24 @@ class Detector:
     def fired(self) -> bool:
         return bool(self.events)
 
-    def update(self, rec: dict[str, Any]) -> bool:
-        """Feed one record; return True while the condition holds."""
-        if self.counters:
-            if len(self._values) == self.window:
-                for key, v in zip(self.counters, self._values[0]):
-                    self.sums[key] -= v
-            values = tuple(float(fn(rec)) for fn in self.counters.values())
-            for key, v in zip(self.counters, values):
-                self.sums[key] += v
-            self._values.append(values)
-        self.buffer.append(rec)
-        hit = None
-        if len(self.buffer) >= self.min_records() and self.guard():
-            hit = self.check(rec)
+    @property
+    def buffer(self) -> list[dict[str, Any]]:
+        """The records in the window, oldest first."""
+        return self._counts.records[-self._n:]
+
+    def update(self, rec: dict[str, Any], counts: WindowCounts | None = None) -> bool:
+        """Feed one record; return True while the condition holds.
+
+        ``counts`` is the bank's shared ``WindowCounts`` (already holding ``rec``);
+        a detector used on its own keeps its own.
+        """
+        if counts is None:
+            counts = self._own_counts
+            counts.add(rec)
+        self._counts = counts
+        n = len(counts.records)
+        self._n = n if n < self.window else self.window
+        hit = self.check(rec) if self._n >= self.min_records() and self.guard() else None
         if hit:
             if not self._active:
                 self.events.append({"t": rec["t"], **hit})
@@ -71,6 +112,11 @@ class Detector:
         """A cheap necessary condition; ``check`` runs only when it holds."""
         return True
 
+    def count(self, key: str) -> float:
+        """How many records in the window have feature ``key`` (see ``FEATURES``)."""
+        c = self._counts.cum[key]
+        return c[-1] - c[-1 - self._n]
+
     def check(self, rec: dict[str, Any]) -> dict[str, Any] | None:
         raise NotImplementedError
 
@@ -80,7 +126,8 @@ class Detector:
     # --- helpers over the window ---
     def progress(self) -> float:
         """Decrease of the true distance to the goal over the window [cells]."""
-        return self.buffer[0]["dist"] - self.buffer[-1]["dist"]
+        recs = self._counts.records
+        return recs[-self._n]["dist"] - recs[-1]["dist"]
 
     def firsts(self) -> list[str | None]:
         return [r["first"] for r in self.buffer]

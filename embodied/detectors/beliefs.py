@@ -17,15 +17,13 @@ class BeliefIncoherence(Detector):
     """
 
     name = "belief_incoherence"
-    counters = {"mismatch": lambda r: r["local_first"] is not None and r["global_first"] is not None
-                and r["local_first"] != r["global_first"]}
     window: int = 10
     min_rate: float = 0.5
     min_run: int = 3
     min_gap: float = 0.5
 
     def guard(self):
-        return self.sums["mismatch"] >= self.min_run
+        return self.count("mismatch") >= self.min_run
 
     def check(self, rec):
         recs = [r for r in self.buffer if r["local_first"] is not None and r["global_first"] is not None]

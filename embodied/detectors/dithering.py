@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from .base import OPPOSITE, Detector, changes, longest_run
+from .base import OPPOSITE, Detector, longest_run
 
 
 @dataclasses.dataclass
@@ -18,13 +18,12 @@ class FlipFlop(Detector):
     """
 
     name = "flip_flop"
-    counters = {"flip_tie": lambda r: r["flip"] and r["near_tie"]}
     window: int = 8
     min_change_rate: float = 0.5
     max_progress: float = 1.0
 
     def guard(self):
-        return self.sums["flip_tie"] >= self.min_change_rate * (self.window - 1) and self.progress() <= self.max_progress
+        return self.count("flip_tie") >= self.min_change_rate * (self.window - 1) and self.progress() <= self.max_progress
 
     def check(self, rec):
         f = self.firsts()
@@ -46,13 +45,12 @@ class TieBreakThrash(Detector):
     """
 
     name = "tie_break_thrash"
-    counters = {"flip_tie": lambda r: r["flip"] and r["near_tie"]}
     window: int = 16
     min_flips: int = 4
     min_run: int = 2
 
     def guard(self):
-        return self.sums["flip_tie"] >= self.min_flips
+        return self.count("flip_tie") >= self.min_flips
 
     def check(self, rec):
         flips = [fl and r["near_tie"] for fl, r in zip(self.flips(), self.buffer)]
@@ -68,22 +66,19 @@ class CorridorThrashing(Detector):
     with shallow penetration: fewer than ``min_depth`` moves between switches."""
 
     name = "corridor_thrashing"
-    counters = {"near_tie": lambda r: r["near_tie"]}
     window: int = 12
     min_alternations: int = 3
     min_depth: int = 2
 
     def guard(self):
-        return self.sums["near_tie"] >= self.min_alternations
+        return self.count("route_flip_tie") >= self.min_alternations
 
     def check(self, rec):
-        recs = list(self.buffer)
-        classes = [r["route_class"] if r["route_class"] else None for r in recs]
-        tie = [r["near_tie"] for r in recs]
-        alt = changes(classes, tie)
+        recs = self.buffer
+        alt = sum(r["route_flip"] and r["near_tie"] for r in recs[1:])
         depth, best = 0, 0
         for i, r in enumerate(recs):
-            if i and classes[i] is not None and classes[i - 1] is not None and classes[i] != classes[i - 1]:
+            if i and r["route_flip"]:
                 depth = 0
             depth += 1 if r["moved"] else 0
             best = max(best, depth)
@@ -108,21 +103,19 @@ class PolicyOscillation(Detector):
     min_weight_change: float = 0.1
     lag: int = 3
 
+    def guard(self):
+        return self.count("route_flip") >= self.min_flips
+
     def check(self, rec):
-        recs = list(self.buffer)
+        recs = self.buffer
         flips = weighted = 0
-        last = None
         for i, r in enumerate(recs):
-            c = r["route_class"] or None
-            if c is None:
-                continue
-            if last is not None and c != last:
+            if i and r["route_flip"]:
                 flips += 1
                 j = max(0, i - self.lag)
                 dw = abs(r["risk_weight"] - recs[j]["risk_weight"])
                 if dw > self.min_weight_change and not r["new_obs"]:
                     weighted += 1
-            last = c
         if flips >= self.min_flips and weighted >= self.min_weight_share * flips:
             return {"flips": flips, "weight_driven": weighted, "progress": self.progress()}
         return None
@@ -146,11 +139,10 @@ class MyopicPingPong(Detector):
     lag: int = 3
     max_progress: float = 3.0
     max_reveal_rate: float = 0.5
-    counters = {"revealed": lambda r: r["revealed"], "moved": lambda r: r["moved"]}
 
     def guard(self):
-        return (self.sums["revealed"] <= self.max_reveal_rate * len(self.buffer)
-                and self.sums["moved"] >= 2 * self.min_reversals and self.progress() <= self.max_progress)
+        return (self.count("revealed") <= self.max_reveal_rate * self._n
+                and self.count("moved") >= 2 * self.min_reversals and self.progress() <= self.max_progress)
 
     def check(self, rec):
         recs = list(self.buffer)

@@ -18,7 +18,6 @@ class PlanChurn(Detector):
     """
 
     name = "plan_churn"
-    counters = {"replanned": lambda r: r["replanned"], "edit": lambda r: bool(r["prefix_edit"])}
     window: int = 10
     min_replans: int = 6
     min_edit: float = 0.3
@@ -26,7 +25,7 @@ class PlanChurn(Detector):
     min_negligible: float = 0.6
 
     def guard(self):
-        return self.sums["replanned"] >= self.min_replans and self.sums["edit"] >= 1
+        return self.count("replanned") >= self.min_replans and self.count("edit") >= 1
 
     def check(self, rec):
         recs = list(self.buffer)
@@ -59,13 +58,12 @@ class OptimalityCompulsion(Detector):
     """
 
     name = "optimality_compulsion"
-    counters = {"switched": lambda r: r["switched"]}
     window: int = 20
     min_switches: int = 4
     delta_rel: float = 0.01
 
     def guard(self):
-        return self.sums["switched"] >= self.min_switches
+        return self.count("switched") >= self.min_switches
 
     def check(self, rec):
         gains = [r["gain"] / max(r["chosen_cost"], 1e-9) for r in self.buffer

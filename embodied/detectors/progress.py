@@ -13,14 +13,13 @@ class Perseveration(Detector):
     other only, never to fixed coordinates."""
 
     name = "perseveration"
-    counters = {"moved": lambda r: r["moved"]}
     window: int = 16
     max_period: int = 3
     min_cycles: int = 2
     max_progress: float = 1.0
 
     def guard(self):
-        return self.sums["moved"] >= 2 * (self.min_cycles + 1) and self.progress() <= self.max_progress
+        return self.count("moved") >= 2 * (self.min_cycles + 1) and self.progress() <= self.max_progress
 
     def check(self, rec):
         pos = [tuple(r["pos"]) for r in self.buffer if r["moved"]]
@@ -52,7 +51,6 @@ class FutileSearch(Detector):
     """
 
     name = "futile_search"
-    counters = {"moved": lambda r: r["moved"]}
     window: int = 16
     max_progress: float = 3.0
     min_turns_per_m: float = 0.8
@@ -62,7 +60,7 @@ class FutileSearch(Detector):
     cell_size: float = 0.5
 
     def guard(self):
-        return self.sums["moved"] >= len(self.buffer) / 2 and self.progress() <= self.max_progress
+        return self.count("moved") >= self._n / 2 and self.progress() <= self.max_progress
 
     def check(self, rec):
         recs = list(self.buffer)

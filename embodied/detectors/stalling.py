@@ -12,13 +12,12 @@ class Paralysis(Detector):
     within ``lam`` of the best step (``c_idle <= min(c_A, c_B) + lambda``) under a near-tie."""
 
     name = "paralysis"
-    counters = {"idle": lambda r: r["action"] == "idle"}
     window: int = 6
     lam: float = 1.0
     min_tie_share: float = 0.5
 
     def guard(self):
-        return self.sums["idle"] == len(self.buffer)
+        return self.count("idle") == self._n
 
     def check(self, rec):
         recs = list(self.buffer)
@@ -40,21 +39,18 @@ class Hypervigilance(Detector):
     """Planning dominates execution under frequent near-ties with negligible progress."""
 
     name = "hypervigilance"
-    counters = {"near_tie": lambda r: r["near_tie"]}
     window: int = 8
     min_ratio: float = 3.0
     min_tie_share: float = 0.5
     max_progress: float = 1.0
 
     def guard(self):
-        return self.sums["near_tie"] >= self.min_tie_share * len(self.buffer) and self.progress() <= self.max_progress
+        return self.count("near_tie") >= self.min_tie_share * self._n and self.progress() <= self.max_progress
 
     def check(self, rec):
-        recs = list(self.buffer)
-        planning = sum(r["replanned"] for r in recs)
-        moves = sum(r["moved"] for r in recs)
+        planning, moves = self.count("replanned"), self.count("moved")
         ratio = planning / max(moves, 1)
-        ties = sum(r["near_tie"] for r in recs) / len(recs)
+        ties = self.count("near_tie") / self._n
         prog = self.progress()
         if ratio >= self.min_ratio and ties >= self.min_tie_share and prog <= self.max_progress:
             return {"planning_per_move": round(ratio, 2), "near_tie_share": round(ties, 2), "progress": prog}
@@ -67,12 +63,11 @@ class ExplorationParalysis(Detector):
     (``c_idle <= c_frontier + lambda``), with unknown cells left and the goal not yet reached."""
 
     name = "exploration_paralysis"
-    counters = {"moved": lambda r: r["moved"]}
     window: int = 6
     lam: float = 1.0
 
     def guard(self):
-        return self.sums["moved"] == 0 and self.buffer[-1]["unknown"] > 0
+        return self.count("moved") == 0 and self._counts.records[-1]["unknown"] > 0
 
     def check(self, rec):
         recs = list(self.buffer)

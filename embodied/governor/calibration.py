@@ -79,7 +79,7 @@ class Extinction(Lever):
 
     def beliefs(self, agent, ctx: Context) -> None:
         b = agent.beliefs
-        if not b.memory.any():
+        if not b.has_memory():
             return
         if b.memory[ctx.pos] > 0:
             b.memory[ctx.pos] = 0.0

@@ -34,6 +34,10 @@ class Governor:
     def __init__(self, levers: list[Lever]) -> None:
         order = list(LEVERS)
         self.levers = sorted(levers, key=lambda lv: order.index(lv.name) if lv.name in order else len(order))
+        # Per hook, only the levers that implement it (the others are no-ops).
+        self._hooks = {hook: [getattr(lv, hook) for lv in self.levers
+                              if getattr(type(lv), hook) is not getattr(Lever, hook)]
+                       for hook in ("beliefs", "shape", "select", "gate", "after")}
 
     @classmethod
     def default(cls) -> "Governor":
@@ -80,21 +84,21 @@ class Governor:
             lv.reset()
 
     def beliefs(self, agent, ctx: Context) -> None:
-        for lv in self.levers:
-            lv.beliefs(agent, ctx)
+        for hook in self._hooks["beliefs"]:
+            hook(agent, ctx)
 
     def shape(self, ctx: Context) -> None:
-        for lv in self.levers:
-            lv.shape(ctx)
+        for hook in self._hooks["shape"]:
+            hook(ctx)
 
     def select(self, ctx: Context) -> None:
-        for lv in self.levers:
-            lv.select(ctx)
+        for hook in self._hooks["select"]:
+            hook(ctx)
 
     def gate(self, ctx: Context) -> None:
-        for lv in self.levers:
-            lv.gate(ctx)
+        for hook in self._hooks["gate"]:
+            hook(ctx)
 
     def after(self, agent, ctx: Context) -> None:
-        for lv in self.levers:
-            lv.after(agent, ctx)
+        for hook in self._hooks["after"]:
+            hook(agent, ctx)

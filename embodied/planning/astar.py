@@ -16,6 +16,7 @@ cost ways of reaching a node:
 from __future__ import annotations
 
 import dataclasses
+import functools
 import heapq
 import math
 
@@ -25,6 +26,7 @@ from ..geometry import DELTAS, directions, step_length, turn_amount
 
 Cell = tuple[int, int]
 TIE_BREAKS = ("insertion", "canonical", "heading")
+_DELTA_INDEX = {dv: i for i, dv in enumerate(DELTAS)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -39,14 +41,37 @@ class Plan:
         """The first cell to enter, or None if the plan is already at the goal."""
         return self.cells[1] if len(self.cells) > 1 else None
 
-    def first_direction(self) -> int | None:
+    @functools.cached_property
+    def _first_direction(self) -> int | None:
         if len(self.cells) < 2:
             return None
         a, b = self.cells[0], self.cells[1]
-        return DELTAS.index((b[0] - a[0], b[1] - a[1]))
+        return _DELTA_INDEX[(b[0] - a[0], b[1] - a[1])]
 
-    def directions(self) -> list[int]:
-        return [DELTAS.index((b[0] - a[0], b[1] - a[1])) for a, b in zip(self.cells, self.cells[1:])]
+    def first_direction(self) -> int | None:
+        return self._first_direction
+
+    def directions(self, limit: int | None = None) -> list[int]:
+        """Directions of the moves, optionally only the first ``limit``."""
+        cells = self.cells if limit is None else self.cells[:limit + 1]
+        return [_DELTA_INDEX[(b[0] - a[0], b[1] - a[1])] for a, b in zip(cells, cells[1:])]
+
+
+@functools.lru_cache(maxsize=64)
+def _neighbour_table(shape: tuple[int, int], dirs: tuple[int, ...]) -> tuple[tuple[tuple[int, int, float], ...], ...]:
+    """Per flat cell index: (neighbour index, direction, move length) inside the grid."""
+    h, w = shape
+    table = []
+    for r in range(h):
+        for c in range(w):
+            nb = []
+            for d in dirs:
+                dr, dc = DELTAS[d]
+                rr, cc = r + dr, c + dc
+                if 0 <= rr < h and 0 <= cc < w:
+                    nb.append((rr * w + cc, d, step_length(d)))
+            table.append(tuple(nb))
+    return tuple(table)
 
 
 class GridPlanner:
@@ -72,16 +97,7 @@ class GridPlanner:
         self.turn_cost = 0.0
         self.dirs = directions(connectivity)
         h, w = shape
-        self._neighbours: list[list[tuple[int, int, float]]] = []
-        for r in range(h):
-            for c in range(w):
-                nb = []
-                for d in self.dirs:
-                    dr, dc = DELTAS[d]
-                    rr, cc = r + dr, c + dc
-                    if 0 <= rr < h and 0 <= cc < w:
-                        nb.append((rr * w + cc, d, step_length(d)))
-                self._neighbours.append(nb)
+        self._neighbours = _neighbour_table(tuple(shape), self.dirs)
         rows, cols = np.indices(shape)
         dist = np.full(shape, np.inf)
         for gr, gc in self.goals:
@@ -103,8 +119,8 @@ class GridPlanner:
         w = self.width
         flat = costs_flat if costs_flat is not None else cost.ravel().tolist()
         if cmin is None:
-            finite = cost[np.isfinite(cost)]
-            cmin = float(finite.min()) if finite.size else 1.0
+            cmin = min(flat)
+            cmin = cmin if cmin != math.inf else 1.0
         hd = self._goal_dist
         s = start[0] * w + start[1]
         goal_idx = self._goal_idx
@@ -170,16 +186,18 @@ class GridPlanner:
         self.expansions += expansions
         return None
 
-    def alternatives(self, cost: np.ndarray, start: Cell, heading: int | None = None) -> list[Plan]:
+    def alternatives(self, cost: np.ndarray, start: Cell, heading: int | None = None,
+                     costs_flat: list[float] | None = None) -> list[Plan]:
         """The best plan through each passable first step, cheapest first.
 
         Near-ties between first steps are visible here: ``plans[1].cost`` against
         ``plans[0].cost``. Equal costs are ordered by the tie-break policy.
+        ``costs_flat`` may pass ``cost.ravel().tolist()`` when the caller has it.
         """
         h, w = self.shape
-        flat = cost.ravel().tolist()
-        finite = cost[np.isfinite(cost)]
-        cmin = float(finite.min()) if finite.size else 1.0
+        flat = costs_flat if costs_flat is not None else cost.ravel().tolist()
+        cmin = min(flat)
+        cmin = cmin if cmin != math.inf else 1.0
         if start in self.goals:
             return [Plan((start,), 0.0)]
         out: list[tuple[tuple, Plan]] = []
@@ -208,17 +226,20 @@ class GridPlanner:
 
 
 def plan_cost(plan_cells: tuple[Cell, ...] | list[Cell], cost: np.ndarray,
-              turn_cost: float = 0.0, heading: int | None = None) -> float:
+              turn_cost: float = 0.0, heading: int | None = None,
+              costs_flat: list[float] | None = None) -> float:
     """Cost of following ``plan_cells`` under ``cost`` (inf if it enters a blocked cell),
     with ``turn_cost`` per 45 degrees of heading change starting from ``heading``."""
     total = 0.0
     h = heading
+    w = cost.shape[1]
+    flat = costs_flat if costs_flat is not None else cost.ravel().tolist()
     for a, b in zip(plan_cells, plan_cells[1:]):
-        c = cost[b]
-        if not math.isfinite(c):
+        c = flat[b[0] * w + b[1]]
+        if c == math.inf:
             return math.inf
-        d = DELTAS.index((b[0] - a[0], b[1] - a[1]))
-        total += c * (math.sqrt(2.0) if d % 2 else 1.0)
+        d = _DELTA_INDEX[(b[0] - a[0], b[1] - a[1])]
+        total += c * (1.4142135623730951 if d % 2 else 1.0)
         if turn_cost and h is not None and h != d:
             total += turn_cost * turn_amount(h, d)
         h = d
