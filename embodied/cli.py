@@ -124,6 +124,9 @@ def cmd_run(args: argparse.Namespace) -> int:
         "agent": cfg.to_dict(), "governor": governor.config() if governor else None, "seed": args.seed,
         "scenario": args.scenario, "arena": args.arena, "variant": args.variant}, indent=1))
     s = ep.summary
+    if args.show:
+        from .textplot import render
+        print(render(spec, ep.records))
     fired = [k for k, v in s["detectors"].items() if v["fired"]]
     if s.get("infeasible"):
         print(f"{spec.name}: infeasible ({s['infeasible']}); wrote {out}")
@@ -199,6 +202,7 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--physics", default="grid", choices=["grid"])
     r.add_argument("--out", required=True, help="output directory")
     r.add_argument("--force", action="store_true", help="write into a non-empty output directory")
+    r.add_argument("--show", action="store_true", help="print the arena with the path taken")
     r.set_defaults(func=cmd_run)
     s = sub.add_parser("scenarios", help="list or export catalogue scenarios")
     s.add_argument("action", nargs="?", choices=["list", "export"])

@@ -36,17 +36,22 @@ def _name(d: int | None) -> str | None:
     return None if d is None else NAMES[d]
 
 
+_INF = math.inf
+
+
 def _num(x: float | None, nd: int = 4) -> float | None:
-    if x is None or x != x or x in (math.inf, -math.inf):
+    if x is None or x != x or x == _INF or x == -_INF:
         return None
     return round(float(x), nd)
 
 
 def route_class(cells: tuple, goal: tuple[int, int]) -> int:
     """+1 or -1: which side of the straight line from the start of ``cells`` to ``goal`` the plan passes (0: on it)."""
-    p = cells[0]
-    gx, gy = goal[0] - p[0], goal[1] - p[1]
-    area = sum(gx * (c[1] - p[1]) - gy * (c[0] - p[0]) for c in cells[1:])
+    p0, p1 = cells[0]
+    gx, gy = goal[0] - p0, goal[1] - p1
+    area = 0
+    for c0, c1 in cells:
+        area += gx * (c1 - p1) - gy * (c0 - p0)
     return (area > 0) - (area < 0)
 
 
@@ -55,7 +60,7 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
     ctx = decision.ctx
     chosen = ctx.proposal
     plans = [{"first": _name(c.direction), "cost": _num(c.plan.cost), "score": _num(c.score),
-              "prefix": [list(x) for x in c.plan.cells[1:5]]} for c in ctx.candidates[:3]]
+              "prefix": [[x[0], x[1]] for x in c.plan.cells[1:5]]} for c in ctx.candidates[:3]]
     best = ctx.best()
     gap = None
     if ctx.local_first is not None and best is not None:
@@ -90,9 +95,9 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
         "idle_score": _num(ctx.idle_score), "act_score": _num(ctx.act_score), "reasons": ctx.reasons,
         "new_obs": new_obs, "revealed": revealed,
         "unknown": agent.beliefs.unknown_count(), "frontier_visit": revealed > 0,
-        "hunger": _num(agent.beliefs.hunger), "risk_weight": _num(agent.beliefs.risk_weight()),
-        "energy": _num(result.energy, 6), "pred_energy": _num(decision.predicted_energy, 6),
-        "ice": bool(agent.beliefs.ice[result.pos]), "risk": _num(result.risk), "dist": dist,
+        "hunger": round(agent.beliefs.hunger, 4), "risk_weight": round(agent.beliefs.risk_weight(), 4),
+        "energy": round(result.energy, 6), "pred_energy": round(decision.predicted_energy, 6),
+        "ice": result.pos in agent.beliefs.ice_cells, "risk": round(result.risk, 4), "dist": dist,
         "memfree_first": _name(decision.memory_free_first), "memfree_len": decision.memory_free_len,
         "plan_len": decision.plan_len, "target": list(decision.target) if decision.target else None,
     }

@@ -122,6 +122,8 @@ class Agent:
 
     # ---------------------------------------------------------------- planning
     def _target_planner(self, cost: np.ndarray) -> tuple[GridPlanner, Cell | None]:
+        if not self.cfg.mirage_value:
+            return self.planner, None
         lures = self.beliefs.mirage_lures()
         if not lures:
             return self.planner, None
@@ -273,8 +275,8 @@ class Agent:
             return e.turn_energy(min(turn_amount(self.heading, direction), 2) / 2)
         dr, dc = DELTAS[direction]
         cell = (self.pos[0] + dr, self.pos[1] + dc)
-        factor = self.beliefs.energy[cell]
-        if self.beliefs.ice[cell]:
+        factor = float(self.beliefs.energy[cell])
+        if cell in self.beliefs.ice_cells:
             factor *= self.beliefs.energy_scale["ice"]
         return e.move_energy(factor, step_length(direction), not self.moved_last)
 
@@ -285,7 +287,7 @@ class Agent:
         b = self.beliefs
         if moved:
             d = decision.direction
-            if b.ice[pos]:
+            if pos in b.ice_cells:
                 nominal = self.energy.move_energy(1.0, step_length(d), not self.moved_last)
                 self.surface_samples["ice"].append((energy_used, nominal))
             if self.incumbent is not None and len(self.incumbent.cells) > 1 and self.incumbent.cells[1] == pos:

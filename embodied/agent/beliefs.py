@@ -28,6 +28,7 @@ class Beliefs:
         self.truth_kinds = spec.kinds
         self.blocked = np.isin(spec.kinds, BLOCKING) & self.known
         self.ice = spec.kinds == KINDS["ice"]
+        self.ice_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(self.ice)}
         self.mirage = spec.kinds == KINDS["mirage"]
         self.energy = np.ones(shape)
         self.risk = np.zeros(shape)

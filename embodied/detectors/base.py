@@ -24,11 +24,12 @@ FEATURES: dict[str, Callable[[dict[str, Any]], float]] = {
     "switched": lambda r: r["switched"],
     "revealed": lambda r: r["revealed"],
     "edit": lambda r: bool(r["prefix_edit"]),
-    "route_flip": lambda r: r["route_flip"],
-    "route_flip_tie": lambda r: r["route_flip"] and r["near_tie"],
     "mismatch": lambda r: (r["local_first"] is not None and r["global_first"] is not None
                            and r["local_first"] != r["global_first"]),
+    "route_flip": lambda r: r["route_flip"],
+    "route_flip_tie": lambda r: r["route_flip"] and r["near_tie"],
 }
+_FEATURE_ITEMS = tuple(FEATURES.items())
 
 
 class WindowCounts:
@@ -41,12 +42,12 @@ class WindowCounts:
 
     def __init__(self) -> None:
         self.records: list[dict[str, Any]] = []
-        self.cum: dict[str, list[float]] = {k: [0.0] for k in FEATURES}
+        self.cum: dict[str, list[float]] = {k: [0] for k in FEATURES}
+        self._lists = [(self.cum[k], fn) for k, fn in _FEATURE_ITEMS]
 
     def add(self, rec: dict[str, Any]) -> None:
         self.records.append(rec)
-        for key, fn in FEATURES.items():
-            c = self.cum[key]
+        for c, fn in self._lists:
             c.append(c[-1] + fn(rec))
 
     def last(self, key: str, n: int) -> float:
@@ -66,9 +67,10 @@ class Detector:
         self.reset()
 
     def reset(self) -> None:
-        self._own_counts = WindowCounts()
-        self._counts = self._own_counts
+        self._own_counts: WindowCounts | None = None
+        self._counts: WindowCounts | None = None
         self._n = 0
+        self._min = self.min_records()
         self.events: list[dict[str, Any]] = []
         self._active = False
         self._quiet = 0
@@ -89,12 +91,14 @@ class Detector:
         a detector used on its own keeps its own.
         """
         if counts is None:
+            if self._own_counts is None:
+                self._own_counts = WindowCounts()
             counts = self._own_counts
             counts.add(rec)
         self._counts = counts
         n = len(counts.records)
         self._n = n if n < self.window else self.window
-        hit = self.check(rec) if self._n >= self.min_records() and self.guard() else None
+        hit = self.check(rec) if self._n >= self._min and self.guard() else None
         if hit:
             if not self._active:
                 self.events.append({"t": rec["t"], **hit})
