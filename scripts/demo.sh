@@ -3,5 +3,5 @@
 # the taxonomy table on the grid executor over a few seeds, with its traces.
 source "$(dirname "$0")/_setup.sh"
 out=${DEMO_OUT:-out/demo}
-embodied taxonomy --seeds "${DEMO_SEEDS:-3}" --physics grid --out "$out/taxonomy.json" --traces "$out/traces"
+embodied taxonomy --seeds "${DEMO_SEEDS:-3}" --physics grid --out "$out/taxonomy.json" --traces "$out/traces" --force
 echo "traces written under $out/traces"
