@@ -115,16 +115,17 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
     new_cells, _ = agent.beliefs.observe(agent.pos, 0)
     reached = agent.pos in agent.goals
     predicted_ticks = None
+    dist_rows = dist.tolist()
     for t in range(cfg.max_ticks):
         if reached:
             break
-        decision = agent.decide(t, new_cells, float(dist[agent.pos]))
+        decision = agent.decide(t, new_cells, dist_rows[agent.pos[0]][agent.pos[1]])
         if predicted_ticks is None and decision.ctx.proposal is not None and cfg.policy == "plan":
             predicted_ticks = _predicted_ticks(decision.ctx.proposal.plan.cells, agent.heading)
         result = executor.apply(decision.direction)
         agent.after_step(decision, result.pos, result.heading, result.moved, result.energy)
         new_cells, entered = agent.beliefs.observe(agent.pos, t + 1)
-        rec = make_record(t, decision, result, agent, float(dist[result.pos]), entered, len(new_cells))
+        rec = make_record(t, decision, result, agent, dist_rows[result.pos[0]][result.pos[1]], entered, len(new_cells))
         add_derived(records[-1] if records else None, rec)
         records.append(rec)
         bank.update(rec)

@@ -59,8 +59,12 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
     """Build the trace record of one tick from the agent's decision and the executor's result."""
     ctx = decision.ctx
     chosen = ctx.proposal
-    plans = [{"first": _name(c.direction), "cost": _num(c.plan.cost), "score": _num(c.score),
-              "prefix": [[x[0], x[1]] for x in c.plan.cells[1:5]]} for c in ctx.candidates[:3]]
+    plans = []
+    for c in ctx.candidates[:3]:
+        p = c.plan
+        d = p._first_dir
+        plans.append({"first": None if d is None else NAMES[d], "cost": _num(p.cost), "score": _num(c.score),
+                      "prefix": [[x[0], x[1]] for x in p.cells[1:5]]})
     best = ctx.best()
     gap = None
     if ctx.local_first is not None and best is not None:

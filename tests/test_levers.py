@@ -105,6 +105,7 @@ def test_override_safety_breach():
         agent, first = committed_agent(Commitment(risk_cap=cap, beta=1e9))
         nxt = first.ctx.proposal.plan.cells[1]
         agent.beliefs.risk[nxt] = 5.0
+        agent.beliefs.touch()
         d = agent.decide(1, [], 4.0)
         breached = any("safety breach" in r for r in d.ctx.reasons)
         assert breached is expect
@@ -120,6 +121,7 @@ def test_override_large_gain():
         for c in other:
             agent.beliefs.energy[c] = 0.0
         agent.beliefs.energy[inc_first] = 50.0
+        agent.beliefs.touch()
         d = agent.decide(1, [], 4.0)
         assert any("large gain" in r for r in d.ctx.reasons) is expect
 

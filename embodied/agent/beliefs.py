@@ -36,6 +36,7 @@ class Beliefs:
         self.memory = spec.belief.get("memory", np.zeros(shape)).astype(float).copy()
         self._memory_left = bool(self.memory.any())
         self.fear = spec.belief.get("fear")
+        self._static: dict[tuple, np.ndarray] = {}
         self.noise = np.ones(shape)
         self.agent_jitter = any(p["type"] == "jitter" for p in spec.perturbations)
         self.recency = np.zeros(shape)
@@ -58,6 +59,7 @@ class Beliefs:
         src = self._prior_risk if self._prior_risk is not None else spec.truth["risk"]
         self.risk[mask] = src[mask]
         self.blocked |= mask & np.isin(spec.kinds, BLOCKING)
+        self.touch()
 
     def observe(self, pos: Cell, tick: int) -> tuple[list[Cell], int]:
         """Look around: reveal fogged cells within the sensing radius.
@@ -115,25 +117,47 @@ class Beliefs:
         cfg = self.cfg
         rw = self.risk_weight() if risk_weight is None else risk_weight
         mw = cfg.memory_weight if memory_weight is None else memory_weight
+        pen = 0.0
+        if cfg.uncertainty_penalty:
+            pen = max(0.0, cfg.uncertainty_penalty * self.uncertainty_scale - self.uncertainty_credit)
+        key = (rw, mw, pen, self.energy_scale["ice"], horizon, pos if horizon is not None else None)
+        cost = self._static.get(key)
+        if cost is None:
+            cost = self._static_cost(pos, rw, mw, pen, horizon)
+            if len(self._static) > 8:
+                self._static.clear()
+            self._static[key] = cost
+        if soft and (self.agent_jitter or cfg.recency_penalty):
+            return cost * self.noise + self.recency
+        return cost
+
+    def _static_cost(self, pos: Cell, rw: float, mw: float, pen: float, horizon: int | None) -> np.ndarray:
         energy = self.energy
         if self.energy_scale["ice"] != 1.0:
             energy = np.where(self.ice & self.known, energy * self.energy_scale["ice"], energy)
         risk = self.risk
         if horizon is not None:
-            h = horizon
             rows, cols = np.indices(self.known.shape)
-            far = np.maximum(abs(rows - pos[0]), abs(cols - pos[1])) > h
+            far = np.maximum(abs(rows - pos[0]), abs(cols - pos[1])) > horizon
             energy = np.where(far, 1.0, energy)
             risk = np.where(far, 0.0, risk)
         cost = TIME_COST + energy + rw * risk
         if mw and self.has_memory():
             cost = cost + mw * self.memory
-        if cfg.uncertainty_penalty:
-            pen = max(0.0, cfg.uncertainty_penalty * self.uncertainty_scale - self.uncertainty_credit)
+        if pen:
             cost = cost + pen * ~self.known
-        if soft and (self.agent_jitter or self.cfg.recency_penalty):
-            cost = cost * self.noise + self.recency
-        return np.where(self.blocked, np.inf, cost)
+        cost = np.where(self.blocked, np.inf, cost)
+        cost.flags.writeable = False
+        return cost
+
+    def touch(self) -> None:
+        """Call after changing a belief layer in place: the cached cost maps are dropped."""
+        self._static.clear()
+
+    def set_memory(self, cell: Cell, value: float) -> None:
+        self.memory[cell] = value
+        self._memory_left = self._memory_left or value > 0
+        self.touch()
 
     def has_memory(self) -> bool:
         """Is any aversive memory left? (Memory only shrinks, except where a trail is laid.)"""
@@ -142,8 +166,7 @@ class Beliefs:
         return self._memory_left
 
     def lay_memory(self, cell: Cell, value: float) -> None:
-        self.memory[cell] = max(self.memory[cell], value)
-        self._memory_left = True
+        self.set_memory(cell, max(float(self.memory[cell]), value))
 
     def mirage_lures(self) -> list[tuple[Cell, float]]:
         """Unvisited mirage cells and the value the agent expects to find there."""

@@ -82,7 +82,7 @@ class Extinction(Lever):
         if not b.has_memory():
             return
         if b.memory[ctx.pos] > 0:
-            b.memory[ctx.pos] = 0.0
+            b.set_memory(ctx.pos, 0.0)
         free, weighted = agent.memory_free_plan(), agent.memory_weighted_plan()
         if free is None or weighted is None:
             return
@@ -91,7 +91,7 @@ class Extinction(Lever):
             cells = [c for c in free.cells if b.memory[c] > 0 and b.known[c] and b.risk[c] < self.safe_risk]
             if cells:
                 for c in cells:
-                    b.memory[c] = 0.0
+                    b.set_memory(c, 0.0)
                 ctx.note(self, f"exposure: detour +{(lw - lf) / lf:.0%}; memory extinguished on {len(cells)} safe cells")
 
 

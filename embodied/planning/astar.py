@@ -29,27 +29,33 @@ TIE_BREAKS = ("insertion", "canonical", "heading")
 _DELTA_INDEX = {dv: i for i, dv in enumerate(DELTAS)}
 
 
-@dataclasses.dataclass(frozen=True)
 class Plan:
-    """A path and its predicted cost under the cost map it was planned on."""
+    """A path and its predicted cost under the cost map it was planned on (immutable)."""
 
-    cells: tuple[Cell, ...]
-    cost: float
+    __slots__ = ("cells", "cost", "first", "_first_dir")
 
-    @property
-    def first(self) -> Cell | None:
-        """The first cell to enter, or None if the plan is already at the goal."""
-        return self.cells[1] if len(self.cells) > 1 else None
+    def __init__(self, cells: tuple[Cell, ...], cost: float) -> None:
+        self.cells = cells
+        self.cost = cost
+        #: The first cell to enter, or None if the plan is already at the goal.
+        self.first = cells[1] if len(cells) > 1 else None
+        if self.first is None:
+            self._first_dir = None
+        else:
+            a, b = cells[0], self.first
+            self._first_dir = _DELTA_INDEX[(b[0] - a[0], b[1] - a[1])]
 
-    @functools.cached_property
-    def _first_direction(self) -> int | None:
-        if len(self.cells) < 2:
-            return None
-        a, b = self.cells[0], self.cells[1]
-        return _DELTA_INDEX[(b[0] - a[0], b[1] - a[1])]
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Plan) and self.cells == other.cells and self.cost == other.cost
+
+    def __hash__(self) -> int:
+        return hash((self.cells, self.cost))
+
+    def __repr__(self) -> str:
+        return f"Plan(cells={self.cells!r}, cost={self.cost!r})"
 
     def first_direction(self) -> int | None:
-        return self._first_direction
+        return self._first_dir
 
     def directions(self, limit: int | None = None) -> list[int]:
         """Directions of the moves, optionally only the first ``limit``."""
