@@ -26,14 +26,20 @@ from .arena import ArenaError, dumps, load
 from .governor import Governor
 
 
+VARIANT_NAMES = ("identity", "mirror", "flip", "transpose", "embed")
+
+
 class CliError(Exception):
     """A user error: printed as one line, exit code 2."""
 
 
 def _write_atomic(path: Path, text: str) -> None:
     tmp = path.with_name(f".{path.name}.tmp")
-    tmp.write_text(text)
-    os.replace(tmp, path)
+    try:
+        tmp.write_text(text)
+        os.replace(tmp, path)
+    except OSError as e:
+        raise CliError(f"--out: cannot write {str(path)!r} ({e.strerror})") from None
 
 
 def _prepare_file(path: str, force: bool) -> Path:
@@ -107,7 +113,8 @@ def cmd_run(args: argparse.Namespace) -> int:
             raise CliError(str(e.args[0])) from None
         spec, cfg = build(args.scenario, args.variant)
     else:
-        spec, cfg = load(args.arena), AgentConfig()
+        from .scenarios import apply_variant
+        spec, cfg = apply_variant(load(args.arena), args.variant), AgentConfig()
     if args.agent:
         overrides = _json_file(args.agent, "--agent")
         if not isinstance(overrides, dict):
@@ -117,7 +124,10 @@ def cmd_run(args: argparse.Namespace) -> int:
     out = _check_dir(args.out, args.force)
     ep = run_episode(spec, cfg, governor, args.seed)
     _make_dir(out)
-    write_jsonl(out / "trace.jsonl", ep.records)
+    try:
+        write_jsonl(out / "trace.jsonl", ep.records)
+    except OSError as e:
+        raise CliError(f"--out: cannot write {str(out / 'trace.jsonl')!r} ({e.strerror})") from None
     _write_atomic(out / "summary.json", json.dumps(ep.summary, indent=1))
     _write_atomic(out / "arena.json", dumps(spec))
     _write_atomic(out / "config.json", json.dumps({
@@ -171,12 +181,21 @@ def cmd_taxonomy(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise CliError(f"--workers: expected a positive integer, got {args.workers}")
     path = _prepare_file(args.out, args.force)
+    probe = path.with_name(f".{path.name}.probe")
+    try:
+        probe.write_text("")
+        probe.unlink()
+    except OSError as e:
+        raise CliError(f"--out: cannot write {str(path)!r} ({e.strerror})") from None
     traces = _check_dir(args.traces, args.force, "--traces") if args.traces else None
     results = run_all(args.seeds, args.workers)
     t = table(results, args.seeds, args.physics)
     _write_atomic(path, json.dumps(t, indent=1))
     if traces is not None:
-        write_traces(results, _make_dir(traces, "--traces"))
+        try:
+            write_traces(results, _make_dir(traces, "--traces"))
+        except OSError as e:
+            raise CliError(f"--traces: cannot write under {str(traces)!r} ({e.strerror})") from None
     print(format_table(t))
     print(f"wrote {path}" + (f"; traces under {traces}" if traces else ""))
     return 0
@@ -195,7 +214,7 @@ def parser() -> argparse.ArgumentParser:
     r = sub.add_parser("run", help="run one episode")
     r.add_argument("--arena", help="a .txt ASCII map or a .json arena")
     r.add_argument("--scenario", help="a catalogue scenario (see `embodied scenarios`)")
-    r.add_argument("--variant", default="identity", choices=["identity", "mirror", "flip", "transpose", "embed"])
+    r.add_argument("--variant", default="identity", choices=VARIANT_NAMES)
     r.add_argument("--governor", default="off", help="off, on (the hand-written governor) or a JSON lever file")
     r.add_argument("--agent", help="JSON file of agent settings overriding the scenario's")
     r.add_argument("--seed", type=int, default=0)
@@ -207,7 +226,7 @@ def parser() -> argparse.ArgumentParser:
     s = sub.add_parser("scenarios", help="list or export catalogue scenarios")
     s.add_argument("action", nargs="?", choices=["list", "export"])
     s.add_argument("name", nargs="?")
-    s.add_argument("--variant", default="identity", choices=["identity", "mirror", "flip", "transpose", "embed"])
+    s.add_argument("--variant", default="identity", choices=VARIANT_NAMES)
     s.add_argument("--out")
     s.add_argument("--force", action="store_true")
     s.set_defaults(func=cmd_scenarios)

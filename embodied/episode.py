@@ -19,9 +19,10 @@ from .arena import ArenaSpec
 from .detectors import DetectorBank
 from .energy import EnergyModel
 from .executors import GridExecutor
-from .geometry import DELTAS, directions, turn_ticks
+from .geometry import DELTAS, corner_cells, directions, turn_ticks
 from .governor import Governor
 from .summary import path_length, summarize, true_cost_of
+from .planning.astar import _DELTA_INDEX
 from .trace import add_derived, make_record
 
 Cell = tuple[int, int]
@@ -48,7 +49,10 @@ def _distance_map(passable_bytes: bytes, shape: tuple[int, int], goals: tuple, c
         for d in dirs:
             dr, dc = DELTAS[d]
             n = (c[0] + dr, c[1] + dc)
-            if 0 <= n[0] < h and 0 <= n[1] < w and passable[n] and dist[n] == np.inf:
+            if not (0 <= n[0] < h and 0 <= n[1] < w) or not passable[n] or dist[n] != np.inf:
+                continue
+            corners = corner_cells(c, d)
+            if corners is None or (passable[corners[0]] and passable[corners[1]]):
                 dist[n] = dist[c] + 1
                 queue.append(n)
     return dist
@@ -65,7 +69,7 @@ class Episode:
 def _predicted_ticks(cells: tuple, heading: int | None) -> float:
     ticks, h = 0, heading
     for a, b in zip(cells, cells[1:]):
-        d = DELTAS.index((b[0] - a[0], b[1] - a[1]))
+        d = _DELTA_INDEX[(b[0] - a[0], b[1] - a[1])]
         ticks += 1 + turn_ticks(h, d)
         h = d
     return float(ticks)
@@ -108,8 +112,9 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         return Episode(records, summary)
     if oracle is True:
         ora = run_episode(oracle_spec(spec), oracle_config(cfg), None, seed, oracle=False, energy=energy)
-        oracle = {"true_cost": ora.summary["true_cost"], "path_length": ora.summary["extra"]["path_length"],
-                  "energy": ora.summary["metrics"]["energy"], "reached_goal": ora.summary["reached_goal"]}
+        oracle = {"true_cost": true_cost_of(ora.records, ora.summary["reached_goal"]),
+                  "path_length": path_length(ora.records),
+                  "energy": sum(r["energy"] for r in ora.records), "reached_goal": ora.summary["reached_goal"]}
     elif oracle is False:
         oracle = None
     new_cells, _ = agent.beliefs.observe(agent.pos, 0)

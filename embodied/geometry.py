@@ -25,15 +25,15 @@ def directions(connectivity: int) -> tuple[int, ...]:
     raise ValueError(f"connectivity: expected 4 or 8, got {connectivity!r}")
 
 
-def step(cell: tuple[int, int], d: int) -> tuple[int, int]:
-    """The neighbour of ``cell`` in direction ``d``."""
+def corner_cells(cell: tuple[int, int], d: int) -> tuple[tuple[int, int], tuple[int, int]] | None:
+    """The two orthogonal neighbours a diagonal move squeezes between (None for a straight move).
+
+    A diagonal move is allowed only when both are passable: no cutting corners.
+    """
+    if d % 2 == 0:
+        return None
     dr, dc = DELTAS[d]
-    return (cell[0] + dr, cell[1] + dc)
-
-
-def direction_between(a: tuple[int, int], b: tuple[int, int]) -> int:
-    """Direction index from cell ``a`` to its neighbour ``b``."""
-    return DELTAS.index((b[0] - a[0], b[1] - a[1]))
+    return (cell[0] + dr, cell[1]), (cell[0], cell[1] + dc)
 
 
 def step_length(d: int) -> float:
@@ -71,10 +71,6 @@ def rotate_toward(h_from: int, h_to: int) -> int:
 def chebyshev(a: tuple[int, int], b: tuple[int, int]) -> int:
     """Chebyshev (king-move) distance between two cells."""
     return max(abs(a[0] - b[0]), abs(a[1] - b[1]))
-
-
-def heading_name(h: int | None) -> str | None:
-    return None if h is None else NAMES[h]
 
 
 def heading_from_name(name: str) -> int:

@@ -1,9 +1,9 @@
 """A text picture of an episode: the arena with the path the robot took.
 
 Pure (no matplotlib): ``#`` rock, ``o`` social, ``~`` ice, ``m`` mirage, ``r``
-risky, ``?`` cells still unknown at the end, ``S`` start, ``F`` goal, and an
-arrow on every cell the robot left, pointing the way it left. A cell left in
-more than one direction (a back-and-forth) is drawn ``*``.
+risky, ``S`` start, ``F`` goal, ``x`` poisonous food, and an arrow on every
+cell the robot left, pointing the way it left. A cell left in more than one
+direction (a back-and-forth) is drawn ``*``.
 """
 from __future__ import annotations
 
@@ -27,6 +27,6 @@ def render(spec: ArenaSpec, records: list[dict[str, Any]]) -> str:
     for (r, c), dirs in left.items():
         grid[r][c] = ARROWS[next(iter(dirs))] if len(dirs) == 1 else "*"
     for g in spec.goals:
-        grid[g[0]][g[1]] = "F"
+        grid[g[0]][g[1]] = "x" if spec.kinds[g] == KINDS["poison"] else "F"
     grid[spec.start[0]][spec.start[1]] = "S"
     return "\n".join("".join(row) for row in grid)

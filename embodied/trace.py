@@ -12,7 +12,8 @@ Fields (directions are names such as "N", "SE"; costs are in cost units):
     (cells that entered the sensing window after this tick's action),
     revealed (fogged cells among them seen for the first time), unknown,
     frontier_visit (revealed > 0),
-    hunger, risk_weight, energy, pred_energy, ice, dist (true distance to
+    hunger, risk_weight, energy, pred_energy, ice, risk (true risk of the cell
+    entered), dist (true distance to
     the goal after the tick [cells]), memfree_first, memfree_len, plan_len,
     target (a lure the agent heads for, if any).
 
@@ -33,6 +34,7 @@ from .geometry import NAMES
 
 
 def _name(d: int | None) -> str | None:
+    """The compass name of a direction index (None stays None)."""
     return None if d is None else NAMES[d]
 
 
@@ -62,7 +64,7 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
     plans = []
     for c in ctx.candidates[:3]:
         p = c.plan
-        d = p._first_dir
+        d = p.first_direction()
         plans.append({"first": None if d is None else NAMES[d], "cost": _num(p.cost), "score": _num(c.score),
                       "prefix": [[x[0], x[1]] for x in p.cells[1:5]]})
     best = ctx.best()
@@ -80,8 +82,8 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
         action = "bump"
     else:
         action = "turn"
-    goals = agent.goals
-    goal = next(iter(goals)) if len(goals) == 1 else min(
+    goals = agent.spec.goals          # a list: its order survives every variant
+    goal = goals[0] if len(goals) == 1 else min(
         goals, key=lambda g: abs(g[0] - ctx.pos[0]) + abs(g[1] - ctx.pos[1]))
     return {
         "t": t, "pos": list(ctx.pos), "heading": _name(ctx.heading), "action": action,

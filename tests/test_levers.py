@@ -24,6 +24,10 @@ CURES = [
     ("region_identification", "metric_mismatch"), ("weight_ema", "policy_oscillation"),
     ("observation_memory", "myopic_ping_pong"), ("information_gain_bonus", "exploration_paralysis"),
     ("extinction", "phobia"),
+    ("heading_change_cost", "flip_flop"), ("commitment", "plan_churn"), ("heading_change_cost", "plan_churn"),
+    ("anti_idle_tax", "hypervigilance"), ("commitment", "tie_break_thrash"),
+    ("heading_change_cost", "corridor_thrashing"), ("commitment", "policy_oscillation"),
+    ("tabu_undo", "myopic_ping_pong"), ("minimum_step", "exploration_paralysis"),
 ]
 
 
@@ -43,6 +47,14 @@ def test_lever_alone_cures(lever, scenario):
                                                                   "observation_memory", "information_gain_bonus",
                                                                   "reversal_cost", "visit_penalty"), \
         "levers that change a decision log why"
+
+
+@pytest.mark.parametrize("scenario", sorted({s for _, s in CURES}))
+def test_a_governor_without_levers_cures_nothing(scenario):
+    """The cure comes from the levers, not from having a governor at all."""
+    spec, cfg = build(scenario)
+    ep = run_episode(spec, cfg, Governor([]), 0, oracle=False)
+    assert ep.summary["detectors"][scenario]["fired"]
 
 
 def test_hysteresis_band_gives_two_levels_and_fewer_flips():

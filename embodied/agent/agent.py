@@ -9,13 +9,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
-from collections import Counter
+from collections import Counter, deque
 
 import numpy as np
 
 from ..arena import KINDS, ArenaSpec
 from ..energy import EnergyModel
-from ..geometry import DELTAS, chebyshev, directions, step_length, turn_amount
+from ..geometry import DELTAS, chebyshev, corner_cells, directions, step_length, turn_amount
 from ..governor import Candidate, Context, Governor
 from ..planning import GridPlanner, LocalPlanner, Plan, plan_cost
 from .beliefs import Beliefs
@@ -36,7 +36,6 @@ class Decision:
     memory_free_first: int | None = None
     memory_free_len: int | None = None
     plan_len: int | None = None
-    improvement: float | None = None
 
 
 def _cue_due(cue: dict, tick: int) -> bool:
@@ -72,6 +71,7 @@ class Agent:
         self.moved_last = False
         self.last_move: int | None = None
         self.visits: Counter = Counter({spec.start: 1})
+        self.recent: deque = deque([spec.start], maxlen=max(1, cfg.poison_trail))
         self.surface_samples: dict[str, list[tuple[float, float]]] = {"ice": []}
         self.lure_misses = 0
         self.last_module = "local"
@@ -80,7 +80,8 @@ class Agent:
                         float(p["amplitude"])) for p in spec.perturbations if p["type"] == "jitter"]
         self.cues = [p for p in spec.perturbations if p["type"] == "threat_cue"]
         self.drifts = [p for p in spec.perturbations if p["type"] == "weight_drift"]
-        self._risk_raw = 0.0
+        self._risk_raw = 0.0      # threat spike above the base weight (decays)
+        self._risk_drift = 0.0    # scripted drift of the risk weight (accumulates)
         if governor is not None:
             governor.reset()
 
@@ -101,9 +102,9 @@ class Agent:
                 if hit:
                     self._risk_raw = max(self._risk_raw, cfg.threat_gain * cue["magnitude"])
         for drift in self.drifts:
-            if drift["weight"] == "risk":
-                self._risk_raw += drift["rate"]
-        b.risk_extra = self._risk_raw
+            self._risk_drift += drift["rate"]
+        # The weight never goes below zero, whatever the script says.
+        b.risk_extra = max(self._risk_raw + self._risk_drift, -cfg.risk_weight)
         b.hunger += cfg.hunger_rate
 
     def cost_map(self, memory_weight: float | None = None) -> np.ndarray:
@@ -161,7 +162,10 @@ class Agent:
         for d in directions(self.cfg.connectivity):
             dr, dc = DELTAS[d]
             n = (self.pos[0] + dr, self.pos[1] + dc)
-            if 0 <= n[0] < h and 0 <= n[1] < w and not self.beliefs.blocked[n]:
+            if not (0 <= n[0] < h and 0 <= n[1] < w) or self.beliefs.blocked[n]:
+                continue
+            corners = corner_cells(self.pos, d)
+            if not corners or not any(self.beliefs.blocked[x] for x in corners):
                 out.append(Candidate(Plan((self.pos, n), float(fear[n])), float(fear[n])))
         if self.cfg.tie_break == "heading" and self.heading is not None:
             out.sort(key=lambda c: (c.score, turn_amount(self.heading, c.direction)))
@@ -215,7 +219,7 @@ class Agent:
         else:
             ctx.proposal = inc
         if ctx.local_candidates and best is not None and ctx.local_first is not None \
-                and ctx.local_first != best.direction and cfg.arbitration == "alternate" and gov is None:
+                and ctx.local_first != best.direction and cfg.arbitration == "alternate":
             module = "global" if self.last_module == "local" else "local"
             self.last_module = module
             if module == "local":
@@ -231,10 +235,8 @@ class Agent:
             self._idle_rule(ctx, chosen)
             if gov is not None:
                 gov.gate(ctx)
-        improvement = None
         if inc is not None and chosen is not None and chosen.plan.cells != inc.plan.cells:
             ctx.switched = True
-            improvement = inc.score - chosen.score
         direction = None if ctx.idle else chosen.direction
         if chosen is not None and chosen.first is not None:
             self.incumbent = chosen.plan
@@ -248,8 +250,7 @@ class Agent:
         return Decision(direction=direction, ctx=ctx, replanned=replanned,
                         predicted_energy=self._predict_energy(direction), target=target,
                         memory_free_first=mf_first, memory_free_len=mf_len,
-                        plan_len=None if chosen is None else len(chosen.plan.cells) - 1,
-                        improvement=improvement)
+                        plan_len=None if chosen is None else len(chosen.plan.cells) - 1)
 
     def _idle_rule(self, ctx: Context, chosen: Candidate) -> None:
         cfg, b = self.cfg, self.beliefs
@@ -296,6 +297,7 @@ class Agent:
                 self.incumbent = None
             self.last_move = d
             self.visits[pos] += 1
+            self.recent.append(pos)
             self.stationary = 0
             if b.mirage[pos] and pos not in b.mirage_visited:
                 b.mirage_visited.add(pos)
@@ -309,6 +311,6 @@ class Agent:
             self.governor.after(self, decision.ctx)
 
     def _lay_trail(self) -> None:
-        recent = [c for c, _ in self.visits.most_common()][: self.cfg.poison_trail]
-        for c in recent:
+        """Aversive memory on the cells walked just before the bad meal."""
+        for c in self.recent:
             self.beliefs.lay_memory(c, 3.0)

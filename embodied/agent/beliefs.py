@@ -53,7 +53,8 @@ class Beliefs:
 
     def _set_known(self, mask: np.ndarray) -> None:
         spec = self.spec
-        self.energy[mask] = spec.truth["energy"][mask]
+        prior = spec.belief.get("belief_energy")
+        self.energy[mask] = (spec.truth["energy"] if prior is None else prior)[mask]
         if self.cfg.unmodelled_terrain:
             self.energy[mask & self.ice] = 1.0
         src = self._prior_risk if self._prior_risk is not None else spec.truth["risk"]
@@ -100,7 +101,7 @@ class Beliefs:
         return grown & self.known & ~self.blocked
 
     def risk_weight(self) -> float:
-        return self.cfg.risk_weight + self.risk_extra
+        return max(0.0, self.cfg.risk_weight + self.risk_extra)
 
     def cost_map(self, pos: Cell, risk_weight: float | None = None,
                  memory_weight: float | None = None, soft: bool = True,
@@ -128,7 +129,7 @@ class Beliefs:
                 self._static.clear()
             self._static[key] = cost
         if soft and (self.agent_jitter or cfg.recency_penalty):
-            return cost * self.noise + self.recency
+            return np.where(self.blocked, np.inf, cost * self.noise + self.recency)
         return cost
 
     def _static_cost(self, pos: Cell, rw: float, mw: float, pen: float, horizon: int | None) -> np.ndarray:

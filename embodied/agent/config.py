@@ -45,8 +45,9 @@ class AgentConfig:
             raises it by gain x magnitude, and the excess decays each tick.
         sensing_radius / uncertainty_penalty: fog; cells are seen within the
             Chebyshev radius, unknown cells cost the penalty on top.
-        planning_horizon: a greedy short horizon: soft costs seen beyond this
-            Chebyshev radius are forgotten (valued at the prior).
+        planning_horizon: a greedy short horizon: energy and risk seen beyond
+            this Chebyshev radius are forgotten (valued as a plain free cell);
+            rocks, memory and the uncertainty of unseen cells are kept.
         goal_value / hunger_rate / hunger_urgency: the agent sets off only when
             the plan costs no more than goal_value + urgency x hunger, and
             hunger rises by the rate each tick (the homeostat).
@@ -88,6 +89,11 @@ class AgentConfig:
 
     def __post_init__(self) -> None:
         check_config(self)
+        for name in ("connectivity", "max_ticks", "poison_trail", "local_radius", "sensing_radius",
+                     "planning_horizon"):
+            v = getattr(self, name)
+            if v is not None:
+                object.__setattr__(self, name, int(v))
 
     def replace(self, **changes: Any) -> "AgentConfig":
         return dataclasses.replace(self, **changes)

@@ -48,7 +48,8 @@ PERTURBATION_TYPES = {
     # (or at `tick`, repeating `every` ticks if given); the spike decays in the
     # agent (state-coupled weight).
     "threat_cue": {"magnitude": float},
-    # Adds `rate` per tick to one agent weight.
+    # Adds `rate` per tick to the agent's risk weight (accumulating; the
+    # weight never goes below zero).
     "weight_drift": {"weight": str, "rate": float},
 }
 
@@ -150,7 +151,7 @@ def validate(spec: ArenaSpec) -> None:
         _fail(name, f"kinds: expected a non-empty 2-D grid, got shape {spec.kinds.shape}")
     shape = spec.shape
     if shape[0] * shape[1] > 250_000:
-        _fail(name, f"size: {shape[0]}x{shape[1]} is larger than the 500x500 limit")
+        _fail(name, f"size: {shape[0]}x{shape[1]} has more than the 250000 cells allowed")
     bad = ~np.isin(spec.kinds, list(KIND_NAMES))
     if bad.any():
         r, c = (int(v) for v in np.argwhere(bad)[0])
@@ -166,9 +167,9 @@ def validate(spec: ArenaSpec) -> None:
             _fail(name, f"goals: cell {list(g)} is a {KIND_NAMES[int(spec.kinds[g])]}")
     if not isinstance(spec.start_heading, (int, np.integer)) or not 0 <= spec.start_heading < 8:
         _fail(name, f"start_heading: expected one of {', '.join(NAMES)}, got {spec.start_heading!r}")
-    if not (isinstance(spec.cell_size, (int, float)) and math.isfinite(spec.cell_size)
-            and spec.cell_size > 0):
-        _fail(name, f"cell_size: expected a positive number of metres, got {spec.cell_size!r}")
+    if (isinstance(spec.cell_size, bool) or not isinstance(spec.cell_size, (int, float))
+            or not math.isfinite(spec.cell_size) or not 1e-3 <= spec.cell_size <= 1e3):
+        _fail(name, f"cell_size: expected a number of metres in [0.001, 1000], got {spec.cell_size!r}")
     for group, layers, allowed in (("truth", spec.truth, TRUTH_LAYERS),
                                    ("belief", spec.belief, BELIEF_LAYERS)):
         for key, layer in layers.items():
@@ -213,9 +214,11 @@ def _validate_perturbation(name: str, i: int, p: Any, shape: tuple[int, int]) ->
             _fail(name, f"{where}.cells: expected a non-empty list of [row, col], got {cells!r}")
         for cell in cells:
             _check_cell(name, f"{where}.cells", cell, shape)
-        _number(name, f"{where}.amplitude", p.get("amplitude"), 0.0, 10.0)
+        _number(name, f"{where}.amplitude", p.get("amplitude"), 0.0, 0.9)
     elif kind == "threat_cue":
         _number(name, f"{where}.magnitude", p.get("magnitude"), 0.0, 1e3)
+        if "cell" in p and "tick" in p:
+            _fail(name, f"{where}: a threat_cue has either a 'cell' or a 'tick', not both")
         if "cell" in p:
             _check_cell(name, f"{where}.cell", p["cell"], shape)
             _number(name, f"{where}.radius", p.get("radius", 1), 0, 100)
@@ -226,6 +229,6 @@ def _validate_perturbation(name: str, i: int, p: Any, shape: tuple[int, int]) ->
         else:
             _fail(name, f"{where}: a threat_cue needs a 'cell' (with 'radius') or a 'tick'")
     elif kind == "weight_drift":
-        if p.get("weight") not in ("risk", "memory", "energy", "uncertainty"):
-            _fail(name, f"{where}.weight: expected risk, memory, energy or uncertainty, got {p.get('weight')!r}")
+        if p.get("weight") != "risk":
+            _fail(name, f"{where}.weight: only 'risk' can drift, got {p.get('weight')!r}")
         _number(name, f"{where}.rate", p.get("rate"), -10.0, 10.0)

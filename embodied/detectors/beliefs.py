@@ -94,7 +94,7 @@ class Phobia(Detector):
     def check(self, rec):
         mf, ln = rec["memfree_first"], rec["memfree_len"]
         if mf is None or not ln or rec["plan_len"] is None:
-            self._run, self._mismatch = 0, False
+            self._run, self._mismatch, self._infl = 0, False, 0.0
             return None
         infl = (rec["plan_len"] - ln) / ln
         if infl >= self.min_inflation:
@@ -102,7 +102,7 @@ class Phobia(Detector):
             self._infl = max(self._infl, infl)
             self._mismatch |= rec["first"] is not None and rec["first"] != mf
         else:
-            self._run, self._mismatch = 0, False
+            self._run, self._mismatch, self._infl = 0, False, 0.0
         if self._run >= self.min_ticks and self._mismatch:
             return {"inflated_ticks": self._run, "detour_inflation": round(self._infl, 3)}
         return None

@@ -42,7 +42,7 @@ class FutileSearch(Detector):
 
     Fires when over ``window`` ticks the robot moved on at least half of them, made
     at most ``max_progress`` cells of progress, meandered (at least
-    ``min_turns_per_m`` turns per metre, or at least ``min_retreat_share`` of its
+    ``min_turns_per_cell`` quarter turns per cell moved, or at least ``min_retreat_share`` of its
     moves taking it farther from the goal with at least ``min_swings`` switches
     between approach and retreat), and the realized-minus-predicted gap exceeds
     ``min_energy_gap``: time and energy spent against the drop of the chosen
@@ -53,11 +53,10 @@ class FutileSearch(Detector):
     name = "futile_search"
     window: int = 16
     max_progress: float = 3.0
-    min_turns_per_m: float = 0.8
+    min_turns_per_cell: float = 0.4
     min_retreat_share: float = 0.3
     min_swings: int = 2
     min_energy_gap: float = 8.0
-    cell_size: float = 0.5
 
     def guard(self):
         return self.count("moved") >= self._n / 2 and self.progress() <= self.max_progress
@@ -68,7 +67,6 @@ class FutileSearch(Detector):
         if moves < len(recs) / 2:
             return None
         prog = self.progress()
-        metres = moves * self.cell_size
         turns = sum(r["turned"] for r in recs)
         steps = [b["dist"] - a["dist"] for a, b in zip(recs, recs[1:]) if b["moved"] and b["dist"] != a["dist"]]
         retreats = sum(1 for s in steps if s > 0) / moves
@@ -77,10 +75,10 @@ class FutileSearch(Detector):
         c0, c1 = recs[0]["chosen_cost"], recs[-1]["chosen_cost"]
         predicted = (c0 - c1) if c0 is not None and c1 is not None else 0.0
         gap = spent - max(predicted, 0.0)
-        meander = (turns / metres >= self.min_turns_per_m
+        meander = (turns / moves >= self.min_turns_per_cell
                    or (retreats >= self.min_retreat_share and swings >= self.min_swings))
         if prog <= self.max_progress and meander and gap >= self.min_energy_gap:
-            return {"progress": prog, "turns_per_m": round(turns / metres, 3), "retreat_share": round(retreats, 3),
+            return {"progress": prog, "turns_per_cell": round(turns / moves, 3), "retreat_share": round(retreats, 3),
                     "swings": swings,
                     "energy_gap": round(gap, 3)}
         return None

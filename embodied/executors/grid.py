@@ -12,7 +12,7 @@ import dataclasses
 
 from ..arena import ArenaSpec
 from ..energy import EnergyModel
-from ..geometry import DELTAS, rotate_toward, step_length, turn_amount
+from ..geometry import DELTAS, corner_cells, rotate_toward, step_length, turn_amount
 
 Cell = tuple[int, int]
 
@@ -58,7 +58,10 @@ class GridExecutor:
         dr, dc = DELTAS[direction]
         target = (self.pos[0] + dr, self.pos[1] + dc)
         h, w = self.spec.shape
-        if not (0 <= target[0] < h and 0 <= target[1] < w) or not self.passable[target]:
+        inside = 0 <= target[0] < h and 0 <= target[1] < w
+        corners = corner_cells(self.pos, direction) if inside else None
+        squeezed = corners is not None and not (self.passable[corners[0]] and self.passable[corners[1]])
+        if not inside or not self.passable[target] or squeezed:
             self.moving = False
             return StepResult(self.pos, self.heading, False, 0.0, em.start, True, 0.0)
         energy = em.move_energy(float(self.spec.truth["energy"][target]), step_length(direction), not self.moving)

@@ -30,7 +30,6 @@ class Candidate:
 
     plan: Plan
     score: float
-    local_score: float | None = None
 
     @property
     def first(self) -> Cell | None:
@@ -63,8 +62,8 @@ class Context:
     local_first: int | None = None
     local_candidates: list[Candidate] | None = None
     switched: bool = False
+    overridden: bool = False
     reasons: list[str] = dataclasses.field(default_factory=list)
-    detectors: dict[str, bool] = dataclasses.field(default_factory=dict)
     agent: Any = None
 
     def best(self) -> Candidate | None:

@@ -40,10 +40,11 @@ class LureCalibration(Lever):
 
     name = "lure_calibration"
     shrink: float = 0.0
+    _seen: int = dataclasses.field(default=0, repr=False)
 
     def beliefs(self, agent, ctx: Context) -> None:
         b = agent.beliefs
-        if b.mirage_visited and b.mirage_scale > 0 and agent.lure_misses > getattr(self, "_seen", 0):
+        if b.mirage_visited and b.mirage_scale > 0 and agent.lure_misses > self._seen:
             self._seen = agent.lure_misses
             b.mirage_scale *= self.shrink
             ctx.note(self, f"lure came up empty: lure value scaled to {b.mirage_scale:.2f}")

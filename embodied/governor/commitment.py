@@ -71,12 +71,14 @@ class Commitment(Lever):
         if novel or any(c in ctx.agent.goals for c in ctx.new_cells):
             what = f"cell {list(novel[0])} is blocked" if novel else "a goal came into view"
             ctx.note(self, f"override (novel observation: {what})")
+            ctx.overridden = True
             ctx.proposal = best
             self._moves_left = self.commit_steps
             return
         breach = "the plan is blocked" if not math.isfinite(inc.score) else self._breach(ctx)
         if breach:
             ctx.note(self, f"override (safety breach: {breach})")
+            ctx.overridden = True
             ctx.proposal = best
             self._moves_left = self.commit_steps
             return
@@ -86,6 +88,7 @@ class Commitment(Lever):
             return
         if best.score <= inc.score - self.beta * delta:
             ctx.note(self, f"override (large gain {inc.score - best.score:.3f} >= beta*Delta {self.beta * delta:.3f})")
+            ctx.overridden = True
             ctx.proposal = best
             self._moves_left = self.commit_steps
             return
@@ -181,7 +184,7 @@ class ImprovementBudget(Lever):
         inc, prop = ctx.incumbent, ctx.proposal
         if inc is None or prop is None or prop.first == inc.first or not math.isfinite(inc.score):
             return
-        if len(recent) >= self.max_switches and not any("override" in r for r in ctx.reasons):
+        if len(recent) >= self.max_switches and not ctx.overridden:
             ctx.note(self, f"budget spent ({len(recent)} switches in {self.window} ticks): keep plan")
             ctx.proposal = inc
 

@@ -20,7 +20,6 @@ class Fusion(Lever):
         local = {c.first: c.score for c in ctx.local_candidates}
         for c in ctx.candidates:
             if c.first in local and math.isfinite(c.score):
-                c.local_score = local[c.first]
                 c.score = self.alpha * c.score + (1 - self.alpha) * local[c.first]
         best = ctx.best()
         if best is not None and ctx.local_first != best.direction:

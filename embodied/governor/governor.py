@@ -19,6 +19,12 @@ from .fusion import Fusion, VetoZones
 from .idle import AntiIdleTax, MarginToStayIdle, MinimumStep, PauseBudget
 from .smoothing import CostEma, HysteresisBand, ObservationMemory, WeightEma
 
+#: Allowed ranges of parameters whose meaning bounds them (others: [0, 1e9]).
+RANGES: dict[str, tuple[float, float]] = {
+    "alpha": (1e-6, 1.0), "shrink": (0.0, 1.0), "margin_rel": (0.0, 1.0), "eta": (0.0, 1.0),
+    "beta": (1.0, 1e3), "commit_steps": (0, 1000), "window": (1, 10_000), "lookahead": (1, 1000),
+}
+
 #: Every lever by name, in the order the governor applies them.
 LEVERS: dict[str, type[Lever]] = {cls.name: cls for cls in (
     CostEma, WeightEma, HysteresisBand, ObservationMemory, RegionIdentification, LureCalibration,
@@ -64,20 +70,21 @@ class Governor:
                         raise ValueError(f"governor.{name}.{key}: expected a string, got {value!r}")
                     continue
                 number = not isinstance(value, bool) and isinstance(value, (int, float)) and math.isfinite(value)
-                if isinstance(default, int) and not (number and float(value).is_integer() and 0 <= value <= 1e6):
-                    raise ValueError(f"governor.{name}.{key}: expected a non-negative integer, got {value!r}")
-                if not number or not 0 <= value <= 1e9:
-                    raise ValueError(f"governor.{name}.{key}: expected a finite non-negative number, got {value!r}")
+                lo, hi = RANGES.get(key, (0.0, 1e9))
+                if isinstance(default, int) and not (number and float(value).is_integer() and lo <= value <= min(hi, 1e6)):
+                    raise ValueError(f"governor.{name}.{key}: expected an integer in [{lo:g}, {min(hi, 1e6):g}], got {value!r}")
+                if not number or not lo <= value <= hi:
+                    raise ValueError(f"governor.{name}.{key}: expected a number in [{lo:g}, {hi:g}], got {value!r}")
                 if isinstance(default, int):
                     params = {**params, key: int(value)}
-            levers.append(LEVERS[name](**params))
+            lever = LEVERS[name](**params)
+            if name == "hysteresis_band" and lever.theta_minus > lever.theta_plus:
+                raise ValueError(f"governor.hysteresis_band: theta_minus {lever.theta_minus} exceeds theta_plus {lever.theta_plus}")
+            levers.append(lever)
         return cls(levers)
 
     def config(self) -> dict[str, dict[str, Any]]:
         return {lv.name: {k: v for k, v in lv.params().items() if not k.startswith("_")} for lv in self.levers}
-
-    def has(self, name: str) -> bool:
-        return any(lv.name == name for lv in self.levers)
 
     def reset(self) -> None:
         for lv in self.levers:

@@ -47,7 +47,8 @@ class PauseBudget(Lever):
 
 @dataclasses.dataclass
 class MinimumStep(Lever):
-    """After ``after_ticks`` ticks without a move, take the best safe step."""
+    """After ``after_ticks`` ticks without a move, take the best step (the commitment
+    lever's safety override still applies to it)."""
 
     name = "minimum_step"
     after_ticks: int = 3

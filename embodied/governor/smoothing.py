@@ -47,9 +47,10 @@ class WeightEma(Lever):
 
 @dataclasses.dataclass
 class HysteresisBand(Lever):
-    """Two-level risk weight with a band: high once above theta_plus, low again only below theta_minus.
-
-    Thresholds are on the risk weight in excess of its base value.
+    """A latched risk weight with a band: cautious once the excess weight rises above
+    ``theta_plus`` (the excess is then at least theta_plus), nominal again (excess 0)
+    only once it falls below ``theta_minus``. Thresholds are on the risk weight in
+    excess of its base value.
     """
 
     name = "hysteresis_band"

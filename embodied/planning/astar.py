@@ -64,8 +64,10 @@ class Plan:
 
 
 @functools.lru_cache(maxsize=64)
-def _neighbour_table(shape: tuple[int, int], dirs: tuple[int, ...]) -> tuple[tuple[tuple[int, int, float], ...], ...]:
-    """Per flat cell index: (neighbour index, direction, move length) inside the grid."""
+def _neighbour_table(shape: tuple[int, int], dirs: tuple[int, ...]) -> tuple[tuple[tuple, ...], ...]:
+    """Per flat cell index: (neighbour index, direction, move length, corner a, corner b)
+    inside the grid; the corners are the orthogonal cells a diagonal move passes
+    (-1 for a straight move)."""
     h, w = shape
     table = []
     for r in range(h):
@@ -75,7 +77,8 @@ def _neighbour_table(shape: tuple[int, int], dirs: tuple[int, ...]) -> tuple[tup
                 dr, dc = DELTAS[d]
                 rr, cc = r + dr, c + dc
                 if 0 <= rr < h and 0 <= cc < w:
-                    nb.append((rr * w + cc, d, step_length(d)))
+                    ca, cb = ((r + dr) * w + c, r * w + c + dc) if d % 2 else (-1, -1)
+                    nb.append((rr * w + cc, d, step_length(d), ca, cb))
             table.append(tuple(nb))
     return tuple(table)
 
@@ -120,7 +123,12 @@ class GridPlanner:
 
     def plan(self, cost: np.ndarray, start: Cell, heading: int | None = None,
              costs_flat: list[float] | None = None, cmin: float | None = None) -> Plan | None:
-        """Cheapest path from ``start`` to the nearest goal, or None if unreachable."""
+        """Cheapest path from ``start`` to the nearest goal, or None if unreachable.
+
+        Exact for cell costs; with ``turn_cost`` > 0 the search state is still the
+        cell alone, so the turn-penalised result is a close approximation, not a
+        guaranteed optimum.
+        """
         self.calls += 1
         w = self.width
         flat = costs_flat if costs_flat is not None else cost.ravel().tolist()
@@ -164,9 +172,11 @@ class GridPlanner:
             gn = g[node]
             hn = head[node]
             tn = turns[node]
-            for j, d, length in nbrs[node]:
+            for j, d, length, ca, cb in nbrs[node]:
                 cj = flat[j]
                 if cj == math.inf or j in closed:
+                    continue
+                if ca >= 0 and (flat[ca] == math.inf or flat[cb] == math.inf):
                     continue
                 turn = 0 if hn is None or hn == d else turn_amount(hn, d)
                 gj = gn + cj * length + turn_cost * turn
@@ -214,6 +224,8 @@ class GridPlanner:
                 continue
             cn = flat[n[0] * w + n[1]]
             if cn == math.inf:
+                continue
+            if d % 2 and (flat[n[0] * w + start[1]] == math.inf or flat[start[0] * w + n[1]] == math.inf):
                 continue
             sub = self.plan(cost, n, d, flat, cmin)
             if sub is None:

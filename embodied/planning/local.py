@@ -11,7 +11,7 @@ import math
 
 import numpy as np
 
-from ..geometry import DELTAS, directions, step_length
+from ..geometry import DELTAS, corner_cells, directions, step_length
 from .astar import Cell, Plan
 
 
@@ -82,6 +82,9 @@ class LocalPlanner:
                     continue
                 if not math.isfinite(cost[u]):
                     continue
+                corners = corner_cells(u, d)
+                if corners and not (math.isfinite(cost[corners[0]]) and math.isfinite(cost[corners[1]])):
+                    continue
                 vu = v + cost[cell] * step_length(d)
                 if vu < value.get(u, math.inf) - 1e-12:
                     value[u] = vu
@@ -92,6 +95,9 @@ class LocalPlanner:
             dr, dc = DELTAS[d]
             n = (start[0] + dr, start[1] + dc)
             if n not in value:
+                continue
+            corners = corner_cells(start, d)
+            if corners and not all(0 <= x[0] < h and 0 <= x[1] < w and math.isfinite(cost[x]) for x in corners):
                 continue
             cells = [start, n]
             while cells[-1] in nxt and len(cells) < 4 * r + 4:

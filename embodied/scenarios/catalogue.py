@@ -166,19 +166,20 @@ CLEAN_CONTROLS = [s for s in SCENARIOS.values() if s.behaviour is None]
 VARIANTS: tuple[str, ...] = ("identity", "mirror", "flip", "transpose", "embed")
 
 
+def _embedded(spec: ArenaSpec) -> ArenaSpec:
+    h, w = spec.shape
+    return embed(spec, (h + 3, w + 3), (2, 1))
+
+
+_VARIANT_FNS = {"identity": lambda spec: spec, "mirror": mirror, "flip": flip, "transpose": transpose,
+                "embed": _embedded}
+
+
 def apply_variant(spec: ArenaSpec, variant: str) -> ArenaSpec:
-    if variant == "identity":
-        return spec
-    if variant == "mirror":
-        return mirror(spec)
-    if variant == "flip":
-        return flip(spec)
-    if variant == "transpose":
-        return transpose(spec)
-    if variant == "embed":
-        h, w = spec.shape
-        return embed(spec, (h + 3, w + 3), (2, 1))
-    raise ValueError(f"variant: expected one of {', '.join(VARIANTS)}, got {variant!r}")
+    """The arena mirrored, flipped, transposed or embedded in a larger grid of rock."""
+    if variant not in _VARIANT_FNS:
+        raise ValueError(f"variant: expected one of {', '.join(VARIANTS)}, got {variant!r}")
+    return _VARIANT_FNS[variant](spec)
 
 
 def get(name: str) -> Scenario:
