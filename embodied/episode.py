@@ -107,8 +107,8 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
     bank = DetectorBank()
     records: list[dict[str, Any]] = []
     if not np.isfinite(dist[spec.start]):
-        summary = {"reached_goal": False, "infeasible": "no path from the start to any goal",
-                   "ticks": 0, "regret": None, "detectors": bank.report()}
+        summary = summarize([], False, bank.report(), None, None, 0, spec.cell_size)
+        summary["infeasible"] = "no path from the start to any goal"
         return Episode(records, summary)
     if oracle is True:
         ora = run_episode(oracle_spec(spec), oracle_config(cfg), None, seed, oracle=False, energy=energy)

@@ -143,7 +143,6 @@ def test_override_novel_observation():
     spec = parse_ascii(text, "fog")
     agent = Agent(spec, AgentConfig(sensing_radius=2), Governor([Commitment(lookahead=1)]), np.random.default_rng(0))
     spec.kinds[1, 4] = 1                     # the fogged cell is really a rock
-    agent.beliefs.truth_kinds = spec.kinds
     ep_reasons = []
     new, _ = agent.beliefs.observe(agent.pos, 0)
     for t in range(6):

@@ -25,7 +25,6 @@ class Beliefs:
         shape = spec.shape
         self.radius = cfg.sensing_radius or 1
         self.known = ~spec.fog.copy()
-        self.truth_kinds = spec.kinds
         self.blocked = np.isin(spec.kinds, BLOCKING) & self.known
         self.ice = spec.kinds == KINDS["ice"]
         self.ice_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(self.ice)}
@@ -89,16 +88,6 @@ class Beliefs:
 
     def unknown_count(self) -> int:
         return self._unknown
-
-    def frontier_mask(self) -> np.ndarray:
-        """Known free cells next to an unknown cell."""
-        unk = ~self.known
-        grown = unk.copy()
-        grown[1:, :] |= unk[:-1, :]
-        grown[:-1, :] |= unk[1:, :]
-        grown[:, 1:] |= unk[:, :-1]
-        grown[:, :-1] |= unk[:, 1:]
-        return grown & self.known & ~self.blocked
 
     def risk_weight(self) -> float:
         return max(0.0, self.cfg.risk_weight + self.risk_extra)

@@ -10,6 +10,7 @@ import dataclasses
 import math
 from typing import Any
 
+from ..energy import TRUE_RISK_WEIGHT
 from ..planning import TIE_BREAKS
 
 ARBITRATIONS = ("global", "alternate")
@@ -60,7 +61,7 @@ class AgentConfig:
 
     connectivity: int = 4
     tie_break: str = "heading"
-    risk_weight: float = 4.0
+    risk_weight: float = TRUE_RISK_WEIGHT
     memory_weight: float = 1.0
     replan_every_tick: bool = False
     accept_non_worse: bool = False

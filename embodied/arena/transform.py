@@ -10,7 +10,7 @@ from typing import Callable
 import numpy as np
 
 from ..geometry import DELTAS
-from .spec import KINDS, ArenaSpec
+from .spec import KINDS, TRUTH_BASE, ArenaSpec
 
 Cell = tuple[int, int]
 
@@ -77,7 +77,7 @@ def embed(spec: ArenaSpec, shape: tuple[int, int], offset: tuple[int, int],
     for key, layer in out.truth.items():
         inside = np.zeros(shape, dtype=bool)
         inside[r0:r0 + h, c0:c0 + w] = True
-        layer[~inside] = {"friction": 1.0, "energy": 1.0, "risk": 0.0}[key]
+        layer[~inside] = TRUTH_BASE[key]
     return out
 
 

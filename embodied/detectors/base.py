@@ -50,10 +50,6 @@ class WindowCounts:
         for c, fn in self._lists:
             c.append(c[-1] + fn(rec))
 
-    def last(self, key: str, n: int) -> float:
-        """Total of feature ``key`` over the last ``n`` records."""
-        c = self.cum[key]
-        return c[-1] - c[-1 - n]
 
 
 @dataclasses.dataclass
@@ -145,15 +141,9 @@ def first_step_flips(records: list[dict[str, Any]]) -> list[bool]:
     return [r["flip"] for r in records]
 
 
-def changes(seq: list, mask: list[bool] | None = None) -> int:
+def changes(seq: list) -> int:
     """Number of positions where a value differs from the one before (None skipped)."""
-    n = 0
-    for i in range(1, len(seq)):
-        if seq[i] is None or seq[i - 1] is None:
-            continue
-        if seq[i] != seq[i - 1] and (mask is None or mask[i]):
-            n += 1
-    return n
+    return sum(1 for a, b in zip(seq, seq[1:]) if a is not None and b is not None and a != b)
 
 
 def longest_run(flags: list[bool]) -> int:

@@ -119,7 +119,6 @@ class GridPlanner:
         self._goal_dist = dist.ravel().tolist()
         self._goal_idx = {gr * w + gc for gr, gc in self.goals}
         self.calls = 0
-        self.expansions = 0
 
     def plan(self, cost: np.ndarray, start: Cell, heading: int | None = None,
              costs_flat: list[float] | None = None, cmin: float | None = None) -> Plan | None:
@@ -154,13 +153,11 @@ class GridPlanner:
             open_ = [(hd[s] * cmin, 0, s)]
         closed = set()
         push, pop = heapq.heappush, heapq.heappop
-        expansions = 0
         while open_:
             node = pop(open_)[-1]
             if node in closed:
                 continue
             if node in goal_idx:
-                self.expansions += expansions
                 cells = [node]
                 while node in parent:
                     node = parent[node]
@@ -168,7 +165,6 @@ class GridPlanner:
                 cells.reverse()
                 return Plan(tuple((i // w, i % w) for i in cells), g[cells[-1]])
             closed.add(node)
-            expansions += 1
             gn = g[node]
             hn = head[node]
             tn = turns[node]
@@ -199,7 +195,6 @@ class GridPlanner:
                     push(open_, (f, tj, counter, j))
                 else:
                     push(open_, (f, counter, j))
-        self.expansions += expansions
         return None
 
     def alternatives(self, cost: np.ndarray, start: Cell, heading: int | None = None,
