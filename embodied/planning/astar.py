@@ -107,6 +107,7 @@ class GridPlanner:
         self.dirs = directions(connectivity)
         h, w = shape
         self._neighbours = _neighbour_table(tuple(shape), self.dirs)
+        self._step_order: dict[tuple, tuple] = {}
         rows, cols = np.indices(shape)
         dist = np.full(shape, np.inf)
         for gr, gc in self.goals:
@@ -205,37 +206,41 @@ class GridPlanner:
         ``plans[0].cost``. Equal costs are ordered by the tie-break policy.
         ``costs_flat`` may pass ``cost.ravel().tolist()`` when the caller has it.
         """
-        h, w = self.shape
+        w = self.width
         flat = costs_flat if costs_flat is not None else cost.ravel().tolist()
         cmin = min(flat)
         cmin = cmin if cmin != math.inf else 1.0
         if start in self.goals:
             return [Plan((start,), 0.0)]
+        s = start[0] * w + start[1]
+        inf = math.inf
+        canonical = self.tie_break == "canonical"
+        turn_cost = self.turn_cost
         out: list[tuple[tuple, Plan]] = []
-        for rank, d in enumerate(self._first_step_order(heading)):
-            dr, dc = DELTAS[d]
-            n = (start[0] + dr, start[1] + dc)
-            if not (0 <= n[0] < h and 0 <= n[1] < w):
+        for rank, (j, d, length, ca, cb) in enumerate(self._first_steps(s, heading)):
+            cn = flat[j]
+            if cn == inf or (ca >= 0 and (flat[ca] == inf or flat[cb] == inf)):
                 continue
-            cn = flat[n[0] * w + n[1]]
-            if cn == math.inf:
-                continue
-            if d % 2 and (flat[n[0] * w + start[1]] == math.inf or flat[start[0] * w + n[1]] == math.inf):
-                continue
+            n = (j // w, j % w)
             sub = self.plan(cost, n, d, flat, cmin)
             if sub is None:
                 continue
-            first_turn = 0 if heading is None else turn_amount(heading, d)
-            plan = Plan((start,) + sub.cells, cn * step_length(d) + sub.cost + self.turn_cost * first_turn)
-            key = n if self.tie_break == "canonical" else rank
-            out.append(((round(plan.cost, 9), key), plan))
+            first_turn = 0 if heading is None or heading == d else turn_amount(heading, d)
+            plan = Plan((start,) + sub.cells, cn * length + sub.cost + turn_cost * first_turn)
+            out.append(((round(plan.cost, 9), n if canonical else rank), plan))
         out.sort(key=lambda kp: kp[0])
         return [p for _, p in out]
 
-    def _first_step_order(self, heading: int | None) -> list[int]:
-        if self.tie_break == "heading" and heading is not None:
-            return sorted(self.dirs, key=lambda d: (turn_amount(heading, d), d))
-        return list(self.dirs)
+    def _first_steps(self, s: int, heading: int | None) -> tuple[tuple, ...]:
+        """The neighbour entries of flat cell ``s`` in the tie-break order of first steps."""
+        key = (s, heading if self.tie_break == "heading" else None)
+        steps = self._step_order.get(key)
+        if steps is None:
+            steps = self._neighbours[s]
+            if key[1] is not None:
+                steps = tuple(sorted(steps, key=lambda e: (turn_amount(heading, e[1]), e[1])))
+            self._step_order[key] = steps
+        return steps
 
 
 def plan_cost(plan_cells: tuple[Cell, ...] | list[Cell], cost: np.ndarray,
