@@ -89,3 +89,14 @@ def test_oracle_regret_is_zero_for_the_default_agent():
     spec, _ = build("clean_rocks")
     s = run_episode(spec).summary
     assert s["regret"] == 0.0 and s["oracle"]["reached_goal"]
+
+
+def test_trace_round_trips_through_jsonl(tmp_path):
+    from embodied.trace import read_jsonl, write_jsonl
+    spec, cfg = build("myopic_ping_pong")
+    records = run_episode(spec, cfg, None, 0, oracle=False).records
+    write_jsonl(tmp_path / "t.jsonl", records)
+    assert read_jsonl(tmp_path / "t.jsonl") == json.loads(json.dumps(records))
+    (tmp_path / "cut.jsonl").write_text((tmp_path / "t.jsonl").read_text()[:-40])
+    with pytest.raises(ValueError, match="not valid JSON"):
+        read_jsonl(tmp_path / "cut.jsonl")
