@@ -27,9 +27,11 @@ RANGES: dict[str, tuple[float, float]] = {
 
 #: Every lever by name, in the order the governor applies them.
 LEVERS: dict[str, type[Lever]] = {cls.name: cls for cls in (
+    # Planner settings first, so every plan of the tick (the memory-free one too) uses them.
+    CanonicalTieBreak, HeadingChangeCost,
     CostEma, WeightEma, HysteresisBand, ObservationMemory, RegionIdentification, LureCalibration,
-    InformationGainBonus, Extinction, ProgressQuota, CanonicalTieBreak,
-    HeadingChangeCost, ReversalCost, TabuUndo, VisitPenalty, FrontierTieBreak, Fusion, VetoZones,
+    InformationGainBonus, Extinction, ProgressQuota,
+    ReversalCost, TabuUndo, VisitPenalty, FrontierTieBreak, Fusion, VetoZones,
     Commitment, ImprovementBudget,
     MarginToStayIdle, PauseBudget, MinimumStep, AntiIdleTax)}
 
