@@ -20,7 +20,8 @@ Fields (directions are names such as "N", "SE"; costs are in cost units):
 Derived from the record before (``add_derived``): flip (the first step changed
 other than by following the plan), prefix_edit (normalised Levenshtein
 distance between consecutive plan prefixes, or null), route_ref (the last
-non-zero route class) and route_flip (the route class changed against it).
+non-zero route class), route_flip (the route class changed against it) and
+last_dir (the direction of the most recent move so far).
 """
 from __future__ import annotations
 
@@ -154,14 +155,16 @@ def first_step_flip(prev: dict[str, Any] | None, rec: dict[str, Any]) -> bool:
 
 def add_derived(prev: dict[str, Any] | None, rec: dict[str, Any]) -> None:
     """Add the fields computed from the record before: ``flip``, ``prefix_edit``,
-    ``route_ref`` (the last non-zero route class so far) and ``route_flip`` (the
-    route class changed against it)."""
+    ``route_ref`` (the last non-zero route class so far), ``route_flip`` (the
+    route class changed against it) and ``last_dir`` (the direction of the most
+    recent move so far)."""
     rec["flip"] = first_step_flip(prev, rec)
     rec["prefix_edit"] = None if prev is None else prefix_edit(prev, rec)
     ref = prev["route_ref"] if prev is not None else 0
     cls = rec["route_class"]
     rec["route_flip"] = bool(cls and ref and cls != ref)
     rec["route_ref"] = cls or ref
+    rec["last_dir"] = rec["dir"] if rec["moved"] else (prev["last_dir"] if prev is not None else None)
 
 
 def write_jsonl(path: str | os.PathLike, records: Iterable[dict[str, Any]]) -> None:

@@ -26,7 +26,8 @@ class DetectorBank:
     def __init__(self, overrides: dict[str, dict[str, Any]] | None = None) -> None:
         overrides = overrides or {}
         self.detectors = {name: cls(**overrides.get(name, {})) for name, cls in DETECTORS.items()}
-        self.counts = WindowCounts()
+        self.counts = WindowCounts({f"{name}.{k}": fn for name, det in self.detectors.items()
+                                    for k, fn in det.features().items()})
 
     def update(self, rec: dict[str, Any]) -> None:
         """Feed one record to every detector."""

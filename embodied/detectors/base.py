@@ -14,42 +14,64 @@ from typing import Any, Callable, ClassVar
 
 OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E", "NE": "SW", "SW": "NE", "NW": "SE", "SE": "NW"}
 
+Feature = Callable[[list[dict[str, Any]]], float]
+
+
+def _prev(recs: list[dict[str, Any]], k: int = 1) -> dict[str, Any] | None:
+    return recs[-1 - k] if len(recs) > k else None
+
+
 #: Per-record features that detectors count over their windows (see ``WindowCounts``).
-FEATURES: dict[str, Callable[[dict[str, Any]], float]] = {
-    "flip_tie": lambda r: r["flip"] and r["near_tie"],
-    "near_tie": lambda r: r["near_tie"],
-    "moved": lambda r: r["moved"],
-    "idle": lambda r: r["action"] == "idle",
-    "replanned": lambda r: r["replanned"],
-    "switched": lambda r: r["switched"],
-    "revealed": lambda r: r["revealed"],
-    "edit": lambda r: bool(r["prefix_edit"]),
-    "mismatch": lambda r: (r["local_first"] is not None and r["global_first"] is not None
-                           and r["local_first"] != r["global_first"]),
-    "route_flip": lambda r: r["route_flip"],
-    "route_flip_tie": lambda r: r["route_flip"] and r["near_tie"],
+#: Each takes the records so far (the newest last) and scores the newest one.
+FEATURES: dict[str, Feature] = {
+    "flip_tie": lambda rs: rs[-1]["flip"] and rs[-1]["near_tie"],
+    "near_tie": lambda rs: rs[-1]["near_tie"],
+    "moved": lambda rs: rs[-1]["moved"],
+    "turned": lambda rs: rs[-1]["turned"],
+    "idle": lambda rs: rs[-1]["action"] == "idle",
+    "replanned": lambda rs: rs[-1]["replanned"],
+    "switched": lambda rs: rs[-1]["switched"],
+    "revealed": lambda rs: rs[-1]["revealed"],
+    "new_obs": lambda rs: rs[-1]["new_obs"] > 0,
+    "known_left": lambda rs: rs[-1]["unknown"] > 0,
+    "edit": lambda rs: bool(rs[-1]["prefix_edit"]),
+    "edit_sum": lambda rs: rs[-1]["prefix_edit"] or 0.0,
+    "both_planners": lambda rs: rs[-1]["local_first"] is not None and rs[-1]["global_first"] is not None,
+    "mismatch": lambda rs: (rs[-1]["local_first"] is not None and rs[-1]["global_first"] is not None
+                            and rs[-1]["local_first"] != rs[-1]["global_first"]),
+    "route_flip": lambda rs: rs[-1]["route_flip"],
+    "route_flip_tie": lambda rs: rs[-1]["route_flip"] and rs[-1]["near_tie"],
+    "reversal": lambda rs: _reversal(rs),
+    "retreat": lambda rs: len(rs) > 1 and rs[-1]["moved"] and rs[-1]["dist"] > rs[-2]["dist"],
 }
-_FEATURE_ITEMS = tuple(FEATURES.items())
+
+
+def _reversal(rs: list[dict[str, Any]]) -> bool:
+    """A move straight back against the previous move."""
+    rec, prev = rs[-1], _prev(rs)
+    return bool(rec["moved"] and prev is not None and prev["last_dir"] is not None
+                and OPPOSITE[prev["last_dir"]] == rec["dir"])
 
 
 class WindowCounts:
-    """The records of an episode so far, with running totals of ``FEATURES``.
+    """The records of an episode so far, with running totals of per-record features.
 
     One instance is shared by all detectors of a bank: a record's features are
-    computed once, any window's count is O(1), and a detector builds its window
-    of records only when its cheap guard holds.
+    computed once, and the count of any feature over any window is O(1).
+    ``features`` adds detector-specific ones (named ``detector.key``).
     """
 
-    def __init__(self) -> None:
+    def __init__(self, features: dict[str, Feature] | None = None) -> None:
+        feats = {**FEATURES, **(features or {})}
         self.records: list[dict[str, Any]] = []
-        self.cum: dict[str, list[float]] = {k: [0] for k in FEATURES}
-        self._lists = [(self.cum[k], fn) for k, fn in _FEATURE_ITEMS]
+        self.cum: dict[str, list[float]] = {k: [0] for k in feats}
+        self._lists = [(self.cum[k], fn) for k, fn in feats.items()]
 
     def add(self, rec: dict[str, Any]) -> None:
-        self.records.append(rec)
+        recs = self.records
+        recs.append(rec)
         for c, fn in self._lists:
-            c.append(c[-1] + fn(rec))
-
+            c.append(c[-1] + fn(recs))
 
 
 @dataclasses.dataclass
@@ -61,6 +83,10 @@ class Detector:
 
     def __post_init__(self) -> None:
         self.reset()
+
+    def features(self) -> dict[str, Feature]:
+        """Detector-specific features (they may use its parameters); counted as ``self.count(key)``."""
+        return {}
 
     def reset(self) -> None:
         self._own_counts: WindowCounts | None = None
@@ -88,13 +114,13 @@ class Detector:
         """
         if counts is None:
             if self._own_counts is None:
-                self._own_counts = WindowCounts()
+                self._own_counts = WindowCounts({f"{self.name}.{k}": fn for k, fn in self.features().items()})
             counts = self._own_counts
             counts.add(rec)
         self._counts = counts
         n = len(counts.records)
         self._n = n if n < self.window else self.window
-        hit = self.check(rec) if self._n >= self._min and self.guard() else None
+        hit = self.check(rec) if self._n >= self._min else None
         if hit:
             if not self._active:
                 self.events.append({"t": rec["t"], **hit})
@@ -108,14 +134,16 @@ class Detector:
     def min_records(self) -> int:
         return self.window
 
-    def guard(self) -> bool:
-        """A cheap necessary condition; ``check`` runs only when it holds."""
-        return True
+    def count(self, key: str, last: int | None = None) -> float:
+        """Total of feature ``key`` (shared, or this detector's own) over the window,
+        or over its ``last`` newest records."""
+        cum = self._counts.cum
+        c = cum.get(f"{self.name}.{key}") or cum[key]
+        return c[-1] - c[-1 - (self._n if last is None else last)]
 
-    def count(self, key: str) -> float:
-        """How many records in the window have feature ``key`` (see ``FEATURES``)."""
-        c = self._counts.cum[key]
-        return c[-1] - c[-1 - self._n]
+    def first(self) -> dict[str, Any]:
+        """The oldest record in the window."""
+        return self._counts.records[-self._n]
 
     def check(self, rec: dict[str, Any]) -> dict[str, Any] | None:
         raise NotImplementedError
@@ -129,26 +157,7 @@ class Detector:
         recs = self._counts.records
         return recs[-self._n]["dist"] - recs[-1]["dist"]
 
-    def firsts(self) -> list[str | None]:
-        return [r["first"] for r in self.buffer]
-
-    def flips(self) -> list[bool]:
-        return first_step_flips(list(self.buffer))
-
-
-def first_step_flips(records: list[dict[str, Any]]) -> list[bool]:
-    """Per record: the ``flip`` field (see ``embodied.trace.first_step_flip``)."""
-    return [r["flip"] for r in records]
-
 
 def changes(seq: list) -> int:
     """Number of positions where a value differs from the one before (None skipped)."""
     return sum(1 for a, b in zip(seq, seq[1:]) if a is not None and b is not None and a != b)
-
-
-def longest_run(flags: list[bool]) -> int:
-    best = run = 0
-    for f in flags:
-        run = run + 1 if f else 0
-        best = max(best, run)
-    return best

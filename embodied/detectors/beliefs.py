@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 
-from .base import Detector, longest_run
+from .base import Detector
 
 
 @dataclasses.dataclass
@@ -12,8 +12,9 @@ class BeliefIncoherence(Detector):
     """Local and global planners persistently recommend different first steps.
 
     Fires when over ``window`` ticks the mismatch rate is at least ``min_rate``,
-    the longest mismatch run is at least ``min_run``, and the rationale gap (how
-    much worse the global view scores the local choice) reaches ``min_gap``.
+    a run of at least ``min_run`` mismatches in a row ends in the window, and
+    the rationale gap (how much worse the global view scores the local choice)
+    reaches ``min_gap``.
     """
 
     name = "belief_incoherence"
@@ -22,19 +23,25 @@ class BeliefIncoherence(Detector):
     min_run: int = 3
     min_gap: float = 0.5
 
-    def guard(self):
-        return self.count("mismatch") >= self.min_run
+    def features(self):
+        k, gap = self.min_run, self.min_gap
+
+        def run(rs):
+            return len(rs) >= k and all(r["local_first"] is not None and r["global_first"] is not None
+                                        and r["local_first"] != r["global_first"] for r in rs[-k:])
+
+        def wide(rs):
+            g = rs[-1]["rationale_gap"]
+            return g is not None and g >= gap
+        return {"run": run, "wide_gap": wide}
 
     def check(self, rec):
-        recs = [r for r in self.buffer if r["local_first"] is not None and r["global_first"] is not None]
-        if len(recs) < self.window // 2:
+        both = self.count("both_planners")
+        if both < self.window // 2:
             return None
-        mism = [r["local_first"] != r["global_first"] for r in recs]
-        rate, run = sum(mism) / len(recs), longest_run(mism)
-        gaps = [r["rationale_gap"] for r in recs if r["rationale_gap"] is not None]
-        gap = max(gaps) if gaps else 0.0
-        if rate >= self.min_rate and run >= self.min_run and gap >= self.min_gap:
-            return {"mismatch_rate": round(rate, 3), "longest_run": run, "rationale_gap": round(gap, 3)}
+        rate = self.count("mismatch") / both
+        if rate >= self.min_rate and self.count("run") and self.count("wide_gap"):
+            return {"mismatch_rate": round(rate, 3), "run": self.min_run, "gap_at_least": self.min_gap}
         return None
 
 

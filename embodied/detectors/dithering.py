@@ -1,10 +1,21 @@
 """Detectors of indecision between near-equal options: flip-flop, tie-break thrash,
-corridor thrashing, policy oscillation, myopic ping-pong."""
+corridor thrashing, policy oscillation, myopic ping-pong.
+
+Every condition is a count of per-record features over the window (see
+``WindowCounts``), so a check is O(1) per tick.
+"""
 from __future__ import annotations
 
 import dataclasses
 
-from .base import OPPOSITE, Detector, longest_run
+from .base import Detector, _reversal
+
+
+def _abab(rs) -> bool:
+    if len(rs) < 4:
+        return False
+    a, b, c, d = rs[-4]["first"], rs[-3]["first"], rs[-2]["first"], rs[-1]["first"]
+    return d is not None and d == b and c == a and d != c
 
 
 @dataclasses.dataclass
@@ -22,16 +33,13 @@ class FlipFlop(Detector):
     min_change_rate: float = 0.5
     max_progress: float = 1.0
 
-    def guard(self):
-        return self.count("flip_tie") >= self.min_change_rate * (self.window - 1) and self.progress() <= self.max_progress
+    def features(self):
+        return {"abab": _abab}
 
     def check(self, rec):
-        f = self.firsts()
-        rate = sum(r["flip"] and r["near_tie"] for r in list(self.buffer)[1:]) / (len(f) - 1)
-        abab = any(f[i] is not None and f[i] == f[i - 2] and f[i - 1] == f[i - 3] and f[i] != f[i - 1]
-                   for i in range(3, len(f)))
+        rate = self.count("flip_tie", self._n - 1) / (self._n - 1)
         prog = self.progress()
-        if rate >= self.min_change_rate and abab and prog <= self.max_progress:
+        if rate >= self.min_change_rate and prog <= self.max_progress and self.count("abab", self._n - 3):
             return {"change_rate": round(rate, 3), "abab": True, "progress": prog}
         return None
 
@@ -41,7 +49,7 @@ class TieBreakThrash(Detector):
     """Consecutive first-step flips while the near-tie predicate holds.
 
     Fires when at least ``min_flips`` flips under a near-tie fall in ``window``
-    ticks and at least ``min_run`` of them are consecutive.
+    ticks and at least ``min_run`` of them come in a row.
     """
 
     name = "tie_break_thrash"
@@ -49,41 +57,48 @@ class TieBreakThrash(Detector):
     min_flips: int = 4
     min_run: int = 2
 
-    def guard(self):
-        return self.count("flip_tie") >= self.min_flips
+    def features(self):
+        k = self.min_run
+
+        def run(rs):
+            return len(rs) >= k and all(r["flip"] and r["near_tie"] for r in rs[-k:])
+        return {"run": run}
 
     def check(self, rec):
-        flips = [fl and r["near_tie"] for fl, r in zip(self.flips(), self.buffer)]
-        n, run = sum(flips), longest_run(flips)
-        if n >= self.min_flips and run >= self.min_run:
-            return {"flips": n, "longest_run": run, "progress": self.progress()}
+        n = self.count("flip_tie")
+        if n >= self.min_flips and self.count("run", self._n - self.min_run + 1):
+            return {"flips": int(n), "run": self.min_run, "progress": self.progress()}
         return None
 
 
 @dataclasses.dataclass
 class CorridorThrashing(Detector):
     """Route class (which side of the straight line to the goal) alternates under a near-tie
-    with shallow penetration: fewer than ``min_depth`` moves between switches."""
+    with shallow penetration: the robot never gets ``min_depth`` moves past a switch."""
 
     name = "corridor_thrashing"
     window: int = 12
     min_alternations: int = 3
     min_depth: int = 2
 
-    def guard(self):
-        return self.count("route_flip_tie") >= self.min_alternations
+    def features(self):
+        depth, window = self.min_depth, self.window
+
+        def deep(rs):
+            moves = 0
+            for r in reversed(rs[-window:]):
+                moves += r["moved"]
+                if moves >= depth:
+                    return True
+                if r["route_flip"]:
+                    return False
+            return False
+        return {"deep": deep}
 
     def check(self, rec):
-        recs = self.buffer
-        alt = sum(r["route_flip"] and r["near_tie"] for r in recs[1:])
-        depth, best = 0, 0
-        for i, r in enumerate(recs):
-            if i and r["route_flip"]:
-                depth = 0
-            depth += 1 if r["moved"] else 0
-            best = max(best, depth)
-        if alt >= self.min_alternations and best < self.min_depth:
-            return {"alternations": alt, "penetration_depth": best, "progress": self.progress()}
+        alt = self.count("route_flip_tie", self._n - 1)
+        if alt >= self.min_alternations and not self.count("deep"):
+            return {"alternations": int(alt), "penetration_below": self.min_depth, "progress": self.progress()}
         return None
 
 
@@ -103,21 +118,22 @@ class PolicyOscillation(Detector):
     min_weight_change: float = 0.1
     lag: int = 3
 
-    def guard(self):
-        return self.count("route_flip") >= self.min_flips
+    def features(self):
+        lag, change = self.lag, self.min_weight_change
+
+        def weight_flip(rs):
+            rec = rs[-1]
+            if not rec["route_flip"] or rec["new_obs"]:
+                return False
+            before = rs[max(0, len(rs) - 1 - lag)]
+            return abs(rec["risk_weight"] - before["risk_weight"]) > change
+        return {"weight_flip": weight_flip}
 
     def check(self, rec):
-        recs = self.buffer
-        flips = weighted = 0
-        for i, r in enumerate(recs):
-            if i and r["route_flip"]:
-                flips += 1
-                j = max(0, i - self.lag)
-                dw = abs(r["risk_weight"] - recs[j]["risk_weight"])
-                if dw > self.min_weight_change and not r["new_obs"]:
-                    weighted += 1
+        flips = self.count("route_flip", self._n - 1)
+        weighted = self.count("weight_flip", self._n - 1)
         if flips >= self.min_flips and weighted >= self.min_weight_share * flips:
-            return {"flips": flips, "weight_driven": weighted, "progress": self.progress()}
+            return {"flips": int(flips), "weight_driven": int(weighted), "progress": self.progress()}
         return None
 
 
@@ -140,22 +156,21 @@ class MyopicPingPong(Detector):
     max_progress: float = 3.0
     max_reveal_rate: float = 0.5
 
-    def guard(self):
-        return (self.count("revealed") <= self.max_reveal_rate * self._n
-                and self.count("moved") >= 2 * self.min_reversals and self.progress() <= self.max_progress)
+    def features(self):
+        lag = self.lag
+
+        def reversal_after_obs(rs):
+            return _reversal(rs) and any(r["new_obs"] for r in rs[-1 - lag:])
+        return {"reversal_after_obs": reversal_after_obs}
 
     def check(self, rec):
-        recs = list(self.buffer)
-        moves = [(i, r["dir"]) for i, r in enumerate(recs) if r["moved"]]
-        rev = obs = 0
-        for (i0, d0), (i1, d1) in zip(moves, moves[1:]):
-            if OPPOSITE.get(d0) == d1:
-                rev += 1
-                if any(recs[j]["new_obs"] for j in range(max(0, i1 - self.lag), i1 + 1)):
-                    obs += 1
+        rev = self.count("reversal")
+        if rev < self.min_reversals:
+            return None
+        obs = self.count("reversal_after_obs")
         prog = self.progress()
-        reveal = sum(r["revealed"] for r in recs) / len(recs)
-        if (rev >= self.min_reversals and obs >= self.min_obs_share * rev and prog <= self.max_progress
-                and reveal <= self.max_reveal_rate):
-            return {"reversals": rev, "with_new_obs": obs, "progress": prog, "frontier_advance": round(reveal, 3)}
+        reveal = self.count("revealed") / self._n
+        if obs >= self.min_obs_share * rev and prog <= self.max_progress and reveal <= self.max_reveal_rate:
+            return {"reversals": int(rev), "with_new_obs": int(obs), "progress": prog,
+                    "frontier_advance": round(reveal, 3)}
         return None

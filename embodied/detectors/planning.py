@@ -2,7 +2,6 @@
 from __future__ import annotations
 
 import dataclasses
-import statistics
 
 from .base import Detector
 
@@ -12,9 +11,9 @@ class PlanChurn(Detector):
     """Frequent replans that rewrite the plan prefix for a negligible gain.
 
     Fires when ``window`` ticks hold at least ``min_replans`` replans, the mean
-    prefix-edit fraction over the first four steps (trace field prefix_edit) is at least
-    ``min_edit``, and at least ``min_negligible`` of the edits gained less than
-    ``delta_rel`` of the plan's cost.
+    prefix-edit fraction over the first four steps (trace field prefix_edit) is
+    at least ``min_edit``, and at least ``min_negligible`` of the edits gained
+    less than ``delta_rel`` of the plan's cost.
     """
 
     name = "plan_churn"
@@ -24,27 +23,26 @@ class PlanChurn(Detector):
     delta_rel: float = 0.05
     min_negligible: float = 0.6
 
-    def guard(self):
-        return self.count("replanned") >= self.min_replans and self.count("edit") >= 1
+    def features(self):
+        delta = self.delta_rel
+
+        def negligible(rs):
+            r = rs[-1]
+            if not r["prefix_edit"]:
+                return False
+            return r["gain"] is None or abs(r["gain"]) < delta * max(r["chosen_cost"] or 0.0, 1e-9)
+        return {"negligible": negligible}
 
     def check(self, rec):
-        recs = list(self.buffer)
-        replans = sum(r["replanned"] for r in recs)
-        edits, negligible = [], 0
-        for b in recs[1:]:
-            e = b["prefix_edit"]
-            if not e:
-                continue
-            edits.append(e)
-            gain = b["gain"]
-            if gain is None or abs(gain) < self.delta_rel * max(b["chosen_cost"] or 0.0, 1e-9):
-                negligible += 1
-        if not edits:
+        replans = self.count("replanned")
+        edits = self.count("edit", self._n - 1)
+        if replans < self.min_replans or not edits:
             return None
-        mean_edit = sum(edits) / (len(recs) - 1)
-        if replans >= self.min_replans and mean_edit >= self.min_edit and negligible >= self.min_negligible * len(edits):
-            return {"replans": replans, "prefix_edit": round(mean_edit, 3), "edits": len(edits),
-                    "negligible": negligible}
+        mean_edit = self.count("edit_sum", self._n - 1) / (self._n - 1)
+        negligible = self.count("negligible", self._n - 1)
+        if mean_edit >= self.min_edit and negligible >= self.min_negligible * edits:
+            return {"replans": int(replans), "prefix_edit": round(mean_edit, 3), "edits": int(edits),
+                    "negligible": int(negligible)}
         return None
 
 
@@ -52,9 +50,9 @@ class PlanChurn(Detector):
 class OptimalityCompulsion(Detector):
     """Many plan switches for sub-delta predicted improvements.
 
-    Fires when ``window`` ticks hold at least ``min_switches`` switches of the
-    first step whose median predicted improvement is below ``delta_rel`` of the
-    plan's cost.
+    Fires when ``window`` ticks hold at least ``min_switches`` plan switches and
+    at least half of them (the median) were predicted to gain less than
+    ``delta_rel`` of the plan's cost.
     """
 
     name = "optimality_compulsion"
@@ -62,13 +60,21 @@ class OptimalityCompulsion(Detector):
     min_switches: int = 4
     delta_rel: float = 0.01
 
-    def guard(self):
-        return self.count("switched") >= self.min_switches
+    def features(self):
+        delta = self.delta_rel
+
+        def costed(rs):
+            r = rs[-1]
+            return bool(r["switched"] and r["gain"] is not None and r["chosen_cost"])
+
+        def sub_delta(rs):
+            r = rs[-1]
+            return costed(rs) and r["gain"] / r["chosen_cost"] < delta
+        return {"costed_switch": costed, "sub_delta": sub_delta}
 
     def check(self, rec):
-        gains = [r["gain"] / max(r["chosen_cost"], 1e-9) for r in self.buffer
-                 if r["switched"] and r["gain"] is not None and r["chosen_cost"]]
-        if len(gains) >= self.min_switches and statistics.median(gains) < self.delta_rel:
-            return {"switches": len(gains), "median_gain": round(statistics.median(gains), 5),
-                    "moves": sum(r["moved"] for r in self.buffer)}
+        switches = self.count("costed_switch")
+        small = self.count("sub_delta")
+        if switches >= self.min_switches and small >= switches / 2:
+            return {"switches": int(switches), "sub_delta": int(small), "moves": int(self.count("moved"))}
         return None

@@ -18,10 +18,13 @@ class Perseveration(Detector):
     min_cycles: int = 2
     max_progress: float = 1.0
 
-    def guard(self):
-        return self.count("moved") >= 2 * (self.min_cycles + 1) and self.progress() <= self.max_progress
+    def features(self):
+        return {"revisit": _revisit}
 
     def check(self, rec):
+        need = 2 * (self.min_cycles + 1)
+        if self.count("moved") < need or self.progress() > self.max_progress or not self.count("revisit"):
+            return None
         pos = [tuple(r["pos"]) for r in self.buffer if r["moved"]]
         for p in range(2, self.max_period + 1):
             n = p * (self.min_cycles + 1)
@@ -30,10 +33,24 @@ class Perseveration(Detector):
             tail = pos[-n:]
             if len(set(tail)) >= 2 and all(tail[i] == tail[i - p] for i in range(p, n)):
                 revisit = 1 - len(set(pos)) / len(pos)
-                prog = self.progress()
-                if prog <= self.max_progress:
-                    return {"period": p, "cycles": n // p, "revisit_ratio": round(revisit, 3), "progress": prog}
+                return {"period": p, "cycles": n // p, "revisit_ratio": round(revisit, 3), "progress": self.progress()}
         return None
+
+
+def _revisit(rs) -> bool:
+    """The move ends where a move at most three moves back ended (a short cycle is possible)."""
+    rec = rs[-1]
+    if not rec["moved"]:
+        return False
+    seen = 0
+    for r in reversed(rs[:-1]):
+        if r["moved"]:
+            seen += 1
+            if r["pos"] == rec["pos"]:
+                return True
+            if seen >= 3:
+                return False
+    return False
 
 
 @dataclasses.dataclass
@@ -42,12 +59,13 @@ class FutileSearch(Detector):
 
     Fires when over ``window`` ticks the robot moved on at least half of them, made
     at most ``max_progress`` cells of progress, meandered (at least
-    ``min_turns_per_cell`` quarter turns per cell moved, or at least ``min_retreat_share`` of its
-    moves taking it farther from the goal with at least ``min_swings`` switches
-    between approach and retreat), and the realized-minus-predicted gap exceeds
-    ``min_energy_gap``: time and energy spent against the drop of the chosen
-    plan's own predicted cost-to-go (a decisive detour that goes as planned has
-    no gap; chasing targets that come up empty has a large one).
+    ``min_turns_per_cell`` quarter turns per cell moved, or at least
+    ``min_retreat_share`` of its moves taking it farther from the goal with at
+    least ``min_swings`` switches between approach and retreat), and the
+    realized-minus-predicted gap exceeds ``min_energy_gap``: time and energy
+    spent against the drop of the chosen plan's own predicted cost-to-go (a
+    decisive detour that goes as planned has no gap; chasing targets that come
+    up empty has a large one).
     """
 
     name = "futile_search"
@@ -58,27 +76,40 @@ class FutileSearch(Detector):
     min_swings: int = 2
     min_energy_gap: float = 8.0
 
-    def guard(self):
-        return self.count("moved") >= self._n / 2 and self.progress() <= self.max_progress
+    def features(self):
+        return {"swing": _swing, "spent": lambda rs: 1.0 + rs[-1]["energy"]}
 
     def check(self, rec):
-        recs = list(self.buffer)
-        moves = sum(r["moved"] for r in recs)
-        if moves < len(recs) / 2:
+        moves = self.count("moved")
+        if moves < self._n / 2:
             return None
         prog = self.progress()
-        turns = sum(r["turned"] for r in recs)
-        steps = [b["dist"] - a["dist"] for a, b in zip(recs, recs[1:]) if b["moved"] and b["dist"] != a["dist"]]
-        retreats = sum(1 for s in steps if s > 0) / moves
-        swings = sum(1 for s0, s1 in zip(steps, steps[1:]) if (s0 > 0) != (s1 > 0))
-        spent = sum(1.0 + r["energy"] for r in recs[1:])
-        c0, c1 = recs[0]["chosen_cost"], recs[-1]["chosen_cost"]
-        predicted = (c0 - c1) if c0 is not None and c1 is not None else 0.0
-        gap = spent - max(predicted, 0.0)
+        if prog > self.max_progress:
+            return None
+        turns = self.count("turned")
+        retreats = self.count("retreat", self._n - 1) / moves
+        swings = self.count("swing", self._n - 1)
         meander = (turns / moves >= self.min_turns_per_cell
                    or (retreats >= self.min_retreat_share and swings >= self.min_swings))
-        if prog <= self.max_progress and meander and gap >= self.min_energy_gap:
+        if not meander:
+            return None
+        c0, c1 = self.first()["chosen_cost"], rec["chosen_cost"]
+        predicted = (c0 - c1) if c0 is not None and c1 is not None else 0.0
+        gap = self.count("spent", self._n - 1) - max(predicted, 0.0)
+        if gap >= self.min_energy_gap:
             return {"progress": prog, "turns_per_cell": round(turns / moves, 3), "retreat_share": round(retreats, 3),
-                    "swings": swings,
-                    "energy_gap": round(gap, 3)}
+                    "swings": int(swings), "energy_gap": round(gap, 3)}
         return None
+
+
+def _swing(rs) -> bool:
+    """This move changes the distance to the goal the other way from the last move that changed it."""
+    rec = rs[-1]
+    if len(rs) < 2 or not rec["moved"] or rec["dist"] == rs[-2]["dist"]:
+        return False
+    step = rec["dist"] - rs[-2]["dist"]
+    for i in range(len(rs) - 2, max(0, len(rs) - 34), -1):
+        a, b = rs[i - 1], rs[i]
+        if b["moved"] and b["dist"] != a["dist"]:
+            return (b["dist"] - a["dist"] > 0) != (step > 0)
+    return False

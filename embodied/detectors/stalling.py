@@ -16,21 +16,22 @@ class Paralysis(Detector):
     lam: float = 1.0
     min_tie_share: float = 0.5
 
-    def guard(self):
-        return self.count("idle") == self._n
+    def features(self):
+        lam = self.lam
+
+        def close(rs):
+            r = rs[-1]
+            return r["idle_score"] is not None and bool(r["plans"]) and r["plans"][0]["cost"] is not None \
+                and r["idle_score"] <= r["plans"][0]["cost"] + lam
+        return {"idle_close": close}
 
     def check(self, rec):
-        recs = list(self.buffer)
-        if any(r["action"] != "idle" for r in recs) or any(r["new_obs"] for r in recs[1:]):
+        n = self._n
+        if self.count("idle") < n or self.count("new_obs", n - 1) or self.count("replanned") < n - 1:
             return None
-        if sum(r["replanned"] for r in recs) < len(recs) - 1:
-            return None
-        close = [r for r in recs if r["idle_score"] is not None and r["plans"]
-                 and r["idle_score"] <= r["plans"][0]["cost"] + self.lam]
-        ties = sum(r["near_tie"] for r in recs)
-        if len(close) >= len(recs) - 1 and ties >= self.min_tie_share * len(recs):
-            return {"idle_ticks": len(recs), "idle_margin": round(close[-1]["idle_score"] - close[-1]["plans"][0]["cost"], 3),
-                    "progress": self.progress()}
+        close = self.count("idle_close")
+        if close >= n - 1 and self.count("near_tie") >= self.min_tie_share * n:
+            return {"idle_ticks": n, "progress": self.progress()}
         return None
 
 
@@ -44,12 +45,8 @@ class Hypervigilance(Detector):
     min_tie_share: float = 0.5
     max_progress: float = 1.0
 
-    def guard(self):
-        return self.count("near_tie") >= self.min_tie_share * self._n and self.progress() <= self.max_progress
-
     def check(self, rec):
-        planning, moves = self.count("replanned"), self.count("moved")
-        ratio = planning / max(moves, 1)
+        ratio = self.count("replanned") / max(self.count("moved"), 1)
         ties = self.count("near_tie") / self._n
         prog = self.progress()
         if ratio >= self.min_ratio and ties >= self.min_tie_share and prog <= self.max_progress:
@@ -66,20 +63,22 @@ class ExplorationParalysis(Detector):
     window: int = 6
     lam: float = 1.0
 
-    def guard(self):
-        return self.count("moved") == 0 and self._counts.records[-1]["unknown"] > 0
+    def features(self):
+        lam = self.lam
+
+        def idle_preferred(rs):
+            r = rs[-1]
+            return (r["action"] == "idle" and r["idle_score"] is not None and r["act_score"] is not None
+                    and r["idle_score"] <= r["act_score"] + lam)
+        return {"idle_preferred": idle_preferred}
 
     def check(self, rec):
-        recs = list(self.buffer)
-        if not all(r["unknown"] > 0 for r in recs) or any(r["frontier_visit"] for r in recs):
+        n = self._n
+        if self.count("moved") or self.count("revealed") or self.count("known_left") < n:
             return None
-        if recs[-1]["hunger"] <= recs[0]["hunger"] or any(r["moved"] for r in recs):
+        first = self.first()
+        if rec["hunger"] <= first["hunger"] or self.count("replanned") < n - 1:
             return None
-        if sum(r["replanned"] for r in recs) < len(recs) - 1:
-            return None
-        idle_pref = [r for r in recs if r["idle_score"] is not None and r["act_score"] is not None
-                     and r["action"] == "idle" and r["idle_score"] <= r["act_score"] + self.lam]
-        if len(idle_pref) >= len(recs) - 1:
-            return {"idle_ticks": len(idle_pref), "unknown": recs[-1]["unknown"],
-                    "hunger_rise": round(recs[-1]["hunger"] - recs[0]["hunger"], 3)}
+        if self.count("idle_preferred") >= n - 1:
+            return {"idle_ticks": n, "unknown": rec["unknown"], "hunger_rise": round(rec["hunger"] - first["hunger"], 3)}
         return None
