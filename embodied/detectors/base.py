@@ -21,29 +21,25 @@ def _prev(recs: list[dict[str, Any]], k: int = 1) -> dict[str, Any] | None:
     return recs[-1 - k] if len(recs) > k else None
 
 
-#: Per-record features that detectors count over their windows (see ``WindowCounts``).
-#: Each takes the records so far (the newest last) and scores the newest one.
-FEATURES: dict[str, Feature] = {
-    "flip_tie": lambda rs: rs[-1]["flip"] and rs[-1]["near_tie"],
-    "near_tie": lambda rs: rs[-1]["near_tie"],
-    "moved": lambda rs: rs[-1]["moved"],
-    "turned": lambda rs: rs[-1]["turned"],
-    "idle": lambda rs: rs[-1]["action"] == "idle",
-    "replanned": lambda rs: rs[-1]["replanned"],
-    "switched": lambda rs: rs[-1]["switched"],
-    "revealed": lambda rs: rs[-1]["revealed"],
-    "new_obs": lambda rs: rs[-1]["new_obs"] > 0,
-    "known_left": lambda rs: rs[-1]["unknown"] > 0,
-    "edit": lambda rs: bool(rs[-1]["prefix_edit"]),
-    "edit_sum": lambda rs: rs[-1]["prefix_edit"] or 0.0,
-    "both_planners": lambda rs: rs[-1]["local_first"] is not None and rs[-1]["global_first"] is not None,
-    "mismatch": lambda rs: (rs[-1]["local_first"] is not None and rs[-1]["global_first"] is not None
-                            and rs[-1]["local_first"] != rs[-1]["global_first"]),
-    "route_flip": lambda rs: rs[-1]["route_flip"],
-    "route_flip_tie": lambda rs: rs[-1]["route_flip"] and rs[-1]["near_tie"],
-    "reversal": lambda rs: _reversal(rs),
-    "retreat": lambda rs: len(rs) > 1 and rs[-1]["moved"] and rs[-1]["dist"] > rs[-2]["dist"],
-}
+#: Per-record features every detector may count over its window (see ``WindowCounts``).
+FEATURE_NAMES: tuple[str, ...] = (
+    "flip_tie", "near_tie", "moved", "turned", "idle", "replanned", "revealed", "new_obs", "known_left",
+    "edit", "edit_sum", "both_planners", "mismatch", "route_flip", "route_flip_tie", "reversal", "retreat")
+
+
+def shared_features(rs: list[dict[str, Any]]) -> tuple:
+    """The shared features of the newest record, in ``FEATURE_NAMES`` order (one call per record)."""
+    r = rs[-1]
+    tie = r["near_tie"]
+    local, glob = r["local_first"], r["global_first"]
+    both = local is not None and glob is not None
+    edit = r["prefix_edit"]
+    route_flip = r["route_flip"]
+    moved = r["moved"]
+    return (r["flip"] and tie, tie, moved, r["turned"], r["action"] == "idle", r["replanned"], r["revealed"],
+            r["new_obs"] > 0, r["unknown"] > 0, bool(edit), edit or 0.0, both, both and local != glob,
+            route_flip, route_flip and tie, _reversal(rs),
+            moved and len(rs) > 1 and r["dist"] > rs[-2]["dist"])
 
 
 def _reversal(rs: list[dict[str, Any]]) -> bool:
@@ -58,19 +54,23 @@ class WindowCounts:
 
     One instance is shared by all detectors of a bank: a record's features are
     computed once, and the count of any feature over any window is O(1).
-    ``features`` adds detector-specific ones (named ``detector.key``).
+    ``features`` adds detector-specific ones (named ``detector.key``), each a
+    function of the records so far that scores the newest one.
     """
 
     def __init__(self, features: dict[str, Feature] | None = None) -> None:
-        feats = {**FEATURES, **(features or {})}
+        extra = features or {}
         self.records: list[dict[str, Any]] = []
-        self.cum: dict[str, list[float]] = {k: [0] for k in feats}
-        self._lists = [(self.cum[k], fn) for k, fn in feats.items()]
+        self.cum: dict[str, list[float]] = {k: [0] for k in (*FEATURE_NAMES, *extra)}
+        self._shared = [self.cum[k] for k in FEATURE_NAMES]
+        self._extra = [(self.cum[k], fn) for k, fn in extra.items()]
 
     def add(self, rec: dict[str, Any]) -> None:
         recs = self.records
         recs.append(rec)
-        for c, fn in self._lists:
+        for c, v in zip(self._shared, shared_features(recs)):
+            c.append(c[-1] + v)
+        for c, fn in self._extra:
             c.append(c[-1] + fn(recs))
 
 
