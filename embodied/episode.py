@@ -100,7 +100,9 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         energy: energy model (defaults).
     """
     cfg = cfg or AgentConfig()
-    rng = np.random.default_rng(seed)
+    # The generator only feeds jitter draws; arenas without jitter skip its cost.
+    jitter = any(p["type"] == "jitter" for p in spec.perturbations)
+    rng = np.random.default_rng(seed) if jitter else None
     executor = GridExecutor(spec, energy)
     agent = Agent(spec, cfg, governor, rng, energy)
     dist = distance_map(spec, cfg.connectivity)

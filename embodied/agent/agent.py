@@ -50,12 +50,12 @@ class Agent:
         spec: the arena (the agent reads its belief priors and its scripts).
         cfg: planner settings and cause knobs.
         governor: escape levers, or None for the naive agent.
-        rng: the episode's generator (jitter draws).
+        rng: the episode's generator (jitter draws); may be None when the arena has no jitter.
         energy: energy model used for predictions.
     """
 
     def __init__(self, spec: ArenaSpec, cfg: AgentConfig, governor: Governor | None,
-                 rng: np.random.Generator, energy: EnergyModel | None = None) -> None:
+                 rng: np.random.Generator | None, energy: EnergyModel | None = None) -> None:
         self.spec, self.cfg, self.governor, self.rng = spec, cfg, governor, rng
         self.energy = energy or EnergyModel()
         self.goals = set(spec.goals)
@@ -78,6 +78,8 @@ class Agent:
         self._tick_cache: dict[str, object] = {}
         self.jitter = [(np.array([c[0] for c in p["cells"]]), np.array([c[1] for c in p["cells"]]),
                         float(p["amplitude"])) for p in spec.perturbations if p["type"] == "jitter"]
+        if self.jitter and rng is None:
+            raise ValueError("agent: an arena with jitter needs a random generator")
         self.cues = [p for p in spec.perturbations if p["type"] == "threat_cue"]
         self.drifts = [p for p in spec.perturbations if p["type"] == "weight_drift"]
         self._risk_raw = 0.0      # threat spike above the base weight (decays)
