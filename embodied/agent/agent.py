@@ -24,7 +24,7 @@ from .config import AgentConfig
 Cell = tuple[int, int]
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(slots=True)
 class Decision:
     """What the agent decided this tick, with everything the trace records."""
 

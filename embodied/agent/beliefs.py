@@ -39,7 +39,7 @@ class Beliefs:
         self.noise = np.ones(shape)
         self.agent_jitter = any(p["type"] == "jitter" for p in spec.perturbations)
         self.recency = np.zeros(shape)
-        self.last_seen = np.full(shape, -10)
+        self.last_seen = [[-10] * shape[1] for _ in range(shape[0])]
         self.energy_scale = {"ice": 1.0}          # online identification (governor)
         self.mirage_scale = 1.0                    # online calibration of the lure (governor)
         self.uncertainty_scale = 1.0               # online calibration of fog cost (governor)
@@ -81,9 +81,13 @@ class Beliefs:
                 self._set_known(mask)
                 revealed = [tuple(int(v) for v in rc) for rc in np.argwhere(mask)]
                 self._unknown -= len(revealed)
-        seen = self.last_seen[rows, cols]
-        entered = int(np.count_nonzero(seen < tick - 1))
-        seen[:] = tick
+        entered = 0
+        before = tick - 1
+        for row in self.last_seen[rows]:
+            for c in range(cols.start, cols.stop):
+                if row[c] < before:
+                    entered += 1
+                row[c] = tick
         return revealed, entered
 
     def unknown_count(self) -> int:

@@ -17,7 +17,7 @@ from ..geometry import DELTAS, corner_cells, rotate_toward, step_length, turn_am
 Cell = tuple[int, int]
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(slots=True)
 class StepResult:
     """What one tick did."""
 

@@ -24,7 +24,7 @@ from ..planning import Plan
 Cell = tuple[int, int]
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(slots=True)
 class Candidate:
     """One first-step option: its plan, its planner cost and its score after shaping."""
 
@@ -40,7 +40,7 @@ class Candidate:
         return self.plan.first_direction()
 
 
-@dataclasses.dataclass
+@dataclasses.dataclass(slots=True)
 class Context:
     """Everything a lever may read about the current tick, and the decision so far."""
 
