@@ -135,8 +135,12 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         rec = make_record(t, decision, result, agent, dist_rows[result.pos[0]][result.pos[1]], entered, len(new_cells))
         add_derived(records[-1] if records else None, rec)
         records.append(rec)
-        bank.update(rec)
         reached = result.pos in agent.goals
+    # The detectors are online: they read the records in order, one at a time.
+    # Nothing inside the tick loop reads their state, so they take the stream
+    # after the loop, which gives the same reports and is faster.
+    for rec in records:
+        bank.update(rec)
     calls = agent.planner.calls + sum(p.calls for p in agent._lure_planners.values())
     summary = summarize(records, reached, bank.report(), oracle, predicted_ticks, calls, spec.cell_size)
     return Episode(records, summary)
