@@ -193,7 +193,7 @@ class Agent:
             inc = None
         else:
             planner, target = self._target_planner(cost)
-            flat = cost.ravel().tolist()
+            flat = b.flat(cost)
             inc = self._incumbent(cost, target, flat)
             new_on_plan = bool(new_cells) and inc is not None
             replanned = (cfg.replan_every_tick or cfg.accept_non_worse or inc is None

@@ -36,6 +36,7 @@ class Beliefs:
         self._memory_left = bool(self.memory.any())
         self.fear = spec.belief.get("fear")
         self._static: dict[tuple, np.ndarray] = {}
+        self._flat: dict[int, tuple[np.ndarray, list[float]]] = {}
         self.noise = np.ones(shape)
         self.agent_jitter = any(p["type"] == "jitter" for p in spec.perturbations)
         self.recency = np.zeros(shape)
@@ -144,9 +145,22 @@ class Beliefs:
         cost.flags.writeable = False
         return cost
 
+    def flat(self, cost: np.ndarray) -> list[float]:
+        """``cost.ravel().tolist()``, kept for the cached (read-only) cost maps."""
+        if cost.flags.writeable:
+            return cost.ravel().tolist()
+        hit = self._flat.get(id(cost))
+        if hit is None or hit[0] is not cost:
+            hit = self._flat[id(cost)] = (cost, cost.ravel().tolist())
+            if len(self._flat) > 16:
+                self._flat.clear()
+                self._flat[id(cost)] = hit
+        return hit[1]
+
     def touch(self) -> None:
         """Call after changing a belief layer in place: the cached cost maps are dropped."""
         self._static.clear()
+        self._flat.clear()
 
     def set_memory(self, cell: Cell, value: float) -> None:
         self.memory[cell] = value

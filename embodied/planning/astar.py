@@ -83,6 +83,21 @@ def _neighbour_table(shape: tuple[int, int], dirs: tuple[int, ...]) -> tuple[tup
     return tuple(table)
 
 
+@functools.lru_cache(maxsize=256)
+def _goal_distance(shape: tuple[int, int], goals: tuple[Cell, ...], connectivity: int) -> list[float]:
+    """Per flat cell: octile (8-conn) or Manhattan (4-conn) distance to the nearest goal."""
+    rows, cols = np.indices(shape)
+    dist = np.full(shape, np.inf)
+    for gr, gc in goals:
+        dr, dc = np.abs(rows - gr), np.abs(cols - gc)
+        if connectivity == 8:
+            d = np.maximum(dr, dc) + (math.sqrt(2) - 1) * np.minimum(dr, dc)
+        else:
+            d = dr + dc
+        dist = np.minimum(dist, d)
+    return dist.ravel().tolist()
+
+
 class GridPlanner:
     """A* on one grid shape and goal set; reuse it across ticks of an episode.
 
@@ -108,16 +123,7 @@ class GridPlanner:
         h, w = shape
         self._neighbours = _neighbour_table(tuple(shape), self.dirs)
         self._step_order: dict[tuple, tuple] = {}
-        rows, cols = np.indices(shape)
-        dist = np.full(shape, np.inf)
-        for gr, gc in self.goals:
-            dr, dc = np.abs(rows - gr), np.abs(cols - gc)
-            if connectivity == 8:
-                d = np.maximum(dr, dc) + (math.sqrt(2) - 1) * np.minimum(dr, dc)
-            else:
-                d = dr + dc
-            dist = np.minimum(dist, d)
-        self._goal_dist = dist.ravel().tolist()
+        self._goal_dist = _goal_distance(tuple(shape), tuple(self.goals), connectivity)
         self._goal_idx = {gr * w + gc for gr, gc in self.goals}
         self.calls = 0
 
