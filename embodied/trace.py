@@ -43,9 +43,8 @@ _INF = math.inf
 
 
 def _num(x: float | None, nd: int = 4) -> float | None:
-    if x is None or x != x or x == _INF or x == -_INF:
-        return None
-    return round(float(x), nd)
+    """``x`` rounded, or None when it is missing or not finite (x - x is 0 only for finite x)."""
+    return round(float(x), nd) if x is not None and x - x == 0 else None
 
 
 def route_class(cells: tuple, goal: tuple[int, int]) -> int:

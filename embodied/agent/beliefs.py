@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..arena import BLOCKING, KINDS, ArenaSpec
+from ..arena import KINDS, ArenaSpec
 from .config import AgentConfig
 
 Cell = tuple[int, int]
@@ -25,7 +25,7 @@ class Beliefs:
         shape = spec.shape
         self.radius = cfg.sensing_radius or 1
         self.known = ~spec.fog.copy()
-        self.blocked = np.isin(spec.kinds, BLOCKING) & self.known
+        self.blocked = ~spec.passable() & self.known
         self.ice = spec.kinds == KINDS["ice"]
         self.ice_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(self.ice)}
         self.mirage = spec.kinds == KINDS["mirage"]
@@ -59,7 +59,7 @@ class Beliefs:
             self.energy[mask & self.ice] = 1.0
         src = self._prior_risk if self._prior_risk is not None else spec.truth["risk"]
         self.risk[mask] = src[mask]
-        self.blocked |= mask & np.isin(spec.kinds, BLOCKING)
+        self.blocked |= mask & ~spec.passable()
         self.touch()
 
     def observe(self, pos: Cell, tick: int) -> tuple[list[Cell], int]:

@@ -105,7 +105,7 @@ class ArenaSpec:
 
     def passable(self) -> np.ndarray:
         """(H, W) bool: cells the robot may enter."""
-        return ~np.isin(self.kinds, BLOCKING)
+        return (self.kinds != BLOCKING[0]) & (self.kinds != BLOCKING[1])
 
     def in_bounds(self, cell: tuple[int, int]) -> bool:
         return 0 <= cell[0] < self.shape[0] and 0 <= cell[1] < self.shape[1]
@@ -152,7 +152,7 @@ def validate(spec: ArenaSpec) -> None:
     shape = spec.shape
     if shape[0] * shape[1] > 250_000:
         _fail(name, f"size: {shape[0]}x{shape[1]} has more than the 250000 cells allowed")
-    bad = ~np.isin(spec.kinds, list(KIND_NAMES))
+    bad = (spec.kinds < 0) | (spec.kinds > max(KIND_NAMES))
     if bad.any():
         r, c = (int(v) for v in np.argwhere(bad)[0])
         _fail(name, f"kinds: row {r}, column {c}: unknown kind code {int(spec.kinds[r, c])}")

@@ -10,6 +10,7 @@ only after the condition has lapsed for a whole window.
 from __future__ import annotations
 
 import dataclasses
+import operator
 from typing import Any, Callable, ClassVar
 
 OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E", "NE": "SW", "SW": "NE", "NW": "SE", "SE": "NW"}
@@ -61,17 +62,17 @@ class WindowCounts:
     def __init__(self, features: dict[str, Feature] | None = None) -> None:
         extra = features or {}
         self.records: list[dict[str, Any]] = []
-        self.cum: dict[str, list[float]] = {k: [0] for k in (*FEATURE_NAMES, *extra)}
-        self._shared = [self.cum[k] for k in FEATURE_NAMES]
-        self._extra = [(self.cum[k], fn) for k, fn in extra.items()]
+        #: column of each feature in ``rows``
+        self.index: dict[str, int] = {k: i for i, k in enumerate((*FEATURE_NAMES, *extra))}
+        #: running totals: rows[t][i] is the total of feature i over the first t records
+        self.rows: list[tuple] = [(0,) * len(self.index)]
+        self._extra = tuple(extra.values())
 
     def add(self, rec: dict[str, Any]) -> None:
         recs = self.records
         recs.append(rec)
-        for c, v in zip(self._shared, shared_features(recs)):
-            c.append(c[-1] + v)
-        for c, fn in self._extra:
-            c.append(c[-1] + fn(recs))
+        values = shared_features(recs) + tuple([fn(recs) for fn in self._extra])
+        self.rows.append(tuple(map(operator.add, self.rows[-1], values)))
 
 
 @dataclasses.dataclass
@@ -91,6 +92,7 @@ class Detector:
     def reset(self) -> None:
         self._own_counts: WindowCounts | None = None
         self._counts: WindowCounts | None = None
+        self._cols: dict[str, int] = {}
         self._n = 0
         self._min = self.min_records()
         self.events: list[dict[str, Any]] = []
@@ -117,7 +119,8 @@ class Detector:
                 self._own_counts = WindowCounts({f"{self.name}.{k}": fn for k, fn in self.features().items()})
             counts = self._own_counts
             counts.add(rec)
-        self._counts = counts
+        if counts is not self._counts:
+            self._counts, self._cols = counts, {}
         n = len(counts.records)
         self._n = n if n < self.window else self.window
         hit = self.check(rec) if self._n >= self._min else None
@@ -137,9 +140,12 @@ class Detector:
     def count(self, key: str, last: int | None = None) -> float:
         """Total of feature ``key`` (shared, or this detector's own) over the window,
         or over its ``last`` newest records."""
-        cum = self._counts.cum
-        c = cum.get(f"{self.name}.{key}") or cum[key]
-        return c[-1] - c[-1 - (self._n if last is None else last)]
+        i = self._cols.get(key)
+        if i is None:
+            index = self._counts.index
+            i = self._cols[key] = index.get(f"{self.name}.{key}", index.get(key))
+        rows = self._counts.rows
+        return rows[-1][i] - rows[-1 - (self._n if last is None else last)][i]
 
     def first(self) -> dict[str, Any]:
         """The oldest record in the window."""
