@@ -44,7 +44,10 @@ _INF = math.inf
 
 def _num(x: float | None, nd: int = 4) -> float | None:
     """``x`` rounded, or None when it is missing or not finite (x - x is 0 only for finite x)."""
-    return round(float(x), nd) if x is not None and x - x == 0 else None
+    if x is None:
+        return None
+    x = float(x)
+    return round(x, nd) if x - x == 0 else None
 
 
 def route_class(cells: tuple, goal: tuple[int, int]) -> int:
