@@ -17,6 +17,7 @@ from ..arena import KINDS, ArenaSpec
 from ..energy import EnergyModel
 from ..geometry import DELTAS, chebyshev, corner_cells, directions, step_length, turn_amount
 from ..governor import Candidate, Context, Governor
+from ..governor.base import _score
 from ..planning import GridPlanner, LocalPlanner, Plan, plan_cost
 from .beliefs import Beliefs
 from .config import AgentConfig
@@ -209,7 +210,8 @@ class Agent:
         ctx.incumbent = inc
         if gov is not None:
             gov.shape(ctx)
-        ctx.candidates.sort(key=lambda c: c.score)
+        ctx.candidates.sort(key=_score)
+        ctx.ranked = True   # from here on no lever changes a score
         best = ctx.best()
         # The naive rule.
         if best is None:

@@ -40,6 +40,10 @@ class Candidate:
         return self.plan.first_direction()
 
 
+def _score(c: Candidate) -> float:
+    return c.score
+
+
 @dataclasses.dataclass(slots=True)
 class Context:
     """Everything a lever may read about the current tick, and the decision so far."""
@@ -63,11 +67,15 @@ class Context:
     local_candidates: list[Candidate] | None = None
     switched: bool = False
     overridden: bool = False
+    ranked: bool = False
     reasons: list[str] = dataclasses.field(default_factory=list)
     agent: Any = None
 
     def best(self) -> Candidate | None:
-        return min(self.candidates, key=lambda c: c.score) if self.candidates else None
+        """The candidate with the lowest score (the first one once the agent has ranked them)."""
+        if not self.candidates:
+            return None
+        return self.candidates[0] if self.ranked else min(self.candidates, key=_score)
 
     def note(self, lever: "Lever", text: str) -> None:
         self.reasons.append(f"{lever.name}: {text}")
