@@ -73,3 +73,17 @@ def test_thresholds_are_named_parameters():
         bank.update(rec)
     assert not bank.detectors["flip_flop"].fired, "an impossible threshold must silence the detector"
     assert "min_change_rate" in bank.detectors["flip_flop"].params()
+
+
+@pytest.mark.parametrize("name", SCENARIOS + [c.name for c in CLEAN_CONTROLS])
+def test_bank_triggers_change_no_report(name):
+    """The bank skips a detector only while its trigger fails: the same events as the
+    detector fed every record on its own."""
+    from embodied.detectors import DETECTORS
+    for governed in (False, True):
+        _, ep = fired(name, "mirror", governed=governed, seed=1)
+        for det_name, cls in DETECTORS.items():
+            alone = cls()
+            for rec in ep.records:
+                alone.update(rec)
+            assert alone.events == ep.summary["detectors"][det_name]["events"], det_name

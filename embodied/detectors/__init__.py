@@ -28,12 +28,26 @@ class DetectorBank:
         self.detectors = {name: cls(**overrides.get(name, {})) for name, cls in DETECTORS.items()}
         self.counts = WindowCounts({f"{name}.{k}": fn for name, det in self.detectors.items()
                                     for k, fn in det.features().items()})
+        index = self.counts.index
+        self._plan = []
+        for det in self.detectors.values():
+            trig = det.trigger()
+            col = None if trig is None else index.get(f"{det.name}.{trig[0]}", index.get(trig[0]))
+            self._plan.append((det, col, None if trig is None else trig[1], det.window))
 
     def update(self, rec: dict[str, Any]) -> None:
-        """Feed one record to every detector."""
+        """Feed one record to every detector (skipping those whose trigger cannot hold)."""
         counts = self.counts
         counts.add(rec)
-        for det in self.detectors.values():
+        rows = counts.rows
+        total = len(rows) - 1
+        last = rows[-1]
+        for det, col, need, window in self._plan:
+            if col is not None:
+                first = rows[-1 - (window if total >= window else total)]
+                if last[col] - first[col] < need:
+                    det.skip()
+                    continue
             det.update(rec, counts)
 
     def report(self) -> dict[str, dict[str, Any]]:

@@ -89,6 +89,17 @@ class Detector:
         """Detector-specific features (they may use its parameters); counted as ``self.count(key)``."""
         return {}
 
+    def trigger(self) -> tuple[str, float] | None:
+        """A necessary condition for firing, as (feature, minimum count over the window):
+        while it fails the bank skips ``check``. None: check every record."""
+        return None
+
+    def skip(self) -> None:
+        """A record on which the trigger failed, so the condition cannot hold."""
+        self._quiet += 1
+        if self._quiet >= self.window:
+            self._active = False
+
     def reset(self) -> None:
         self._own_counts: WindowCounts | None = None
         self._counts: WindowCounts | None = None

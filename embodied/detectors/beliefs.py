@@ -35,6 +35,9 @@ class BeliefIncoherence(Detector):
             return g is not None and g >= gap
         return {"run": run, "wide_gap": wide}
 
+    def trigger(self):
+        return "mismatch", self.min_run
+
     def check(self, rec):
         both = self.count("both_planners")
         if both < self.window // 2:

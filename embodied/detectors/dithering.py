@@ -36,6 +36,9 @@ class FlipFlop(Detector):
     def features(self):
         return {"abab": _abab}
 
+    def trigger(self):
+        return "flip_tie", self.min_change_rate * (self.window - 1)
+
     def check(self, rec):
         rate = self.count("flip_tie", self._n - 1) / (self._n - 1)
         prog = self.progress()
@@ -63,6 +66,9 @@ class TieBreakThrash(Detector):
         def run(rs):
             return len(rs) >= k and all(r["flip"] and r["near_tie"] for r in rs[-k:])
         return {"run": run}
+
+    def trigger(self):
+        return "flip_tie", self.min_flips
 
     def check(self, rec):
         n = self.count("flip_tie")
@@ -94,6 +100,9 @@ class CorridorThrashing(Detector):
                     return False
             return False
         return {"deep": deep}
+
+    def trigger(self):
+        return "route_flip_tie", self.min_alternations
 
     def check(self, rec):
         alt = self.count("route_flip_tie", self._n - 1)
@@ -129,6 +138,9 @@ class PolicyOscillation(Detector):
             return abs(rec["risk_weight"] - before["risk_weight"]) > change
         return {"weight_flip": weight_flip}
 
+    def trigger(self):
+        return "route_flip", self.min_flips
+
     def check(self, rec):
         flips = self.count("route_flip", self._n - 1)
         weighted = self.count("weight_flip", self._n - 1)
@@ -162,6 +174,9 @@ class MyopicPingPong(Detector):
         def reversal_after_obs(rs):
             return _reversal(rs) and any(r["new_obs"] for r in rs[-1 - lag:])
         return {"reversal_after_obs": reversal_after_obs}
+
+    def trigger(self):
+        return "reversal", self.min_reversals
 
     def check(self, rec):
         rev = self.count("reversal")

@@ -33,6 +33,9 @@ class PlanChurn(Detector):
             return r["gain"] is None or abs(r["gain"]) < delta * max(r["chosen_cost"] or 0.0, 1e-9)
         return {"negligible": negligible}
 
+    def trigger(self):
+        return "replanned", self.min_replans
+
     def check(self, rec):
         replans = self.count("replanned")
         edits = self.count("edit", self._n - 1)
@@ -71,6 +74,9 @@ class OptimalityCompulsion(Detector):
             r = rs[-1]
             return costed(rs) and r["gain"] / r["chosen_cost"] < delta
         return {"costed_switch": costed, "sub_delta": sub_delta}
+
+    def trigger(self):
+        return "costed_switch", self.min_switches
 
     def check(self, rec):
         switches = self.count("costed_switch")

@@ -21,6 +21,9 @@ class Perseveration(Detector):
     def features(self):
         return {"revisit": _revisit}
 
+    def trigger(self):
+        return "revisit", 1
+
     def check(self, rec):
         need = 2 * (self.min_cycles + 1)
         if self.count("moved") < need or self.progress() > self.max_progress or not self.count("revisit"):
@@ -78,6 +81,9 @@ class FutileSearch(Detector):
 
     def features(self):
         return {"swing": _swing, "spent": lambda rs: 1.0 + rs[-1]["energy"]}
+
+    def trigger(self):
+        return "moved", self.window / 2
 
     def check(self, rec):
         moves = self.count("moved")

@@ -25,6 +25,9 @@ class Paralysis(Detector):
                 and r["idle_score"] <= r["plans"][0]["cost"] + lam
         return {"idle_close": close}
 
+    def trigger(self):
+        return "idle", self.window
+
     def check(self, rec):
         n = self._n
         if self.count("idle") < n or self.count("new_obs", n - 1) or self.count("replanned") < n - 1:
@@ -44,6 +47,9 @@ class Hypervigilance(Detector):
     min_ratio: float = 3.0
     min_tie_share: float = 0.5
     max_progress: float = 1.0
+
+    def trigger(self):
+        return "near_tie", self.min_tie_share * self.window
 
     def check(self, rec):
         ratio = self.count("replanned") / max(self.count("moved"), 1)
@@ -71,6 +77,9 @@ class ExplorationParalysis(Detector):
             return (r["action"] == "idle" and r["idle_score"] is not None and r["act_score"] is not None
                     and r["idle_score"] <= r["act_score"] + lam)
         return {"idle_preferred": idle_preferred}
+
+    def trigger(self):
+        return "idle_preferred", self.window - 1
 
     def check(self, rec):
         n = self._n
