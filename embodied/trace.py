@@ -66,10 +66,9 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
     chosen = ctx.proposal
     plans = []
     for c in ctx.candidates[:3]:
-        p = c.plan
-        d = p.first_direction()
-        plans.append({"first": None if d is None else NAMES[d], "cost": _num(p.cost), "score": _num(c.score),
-                      "prefix": [[x[0], x[1]] for x in p.cells[1:5]]})
+        d = c.direction
+        plans.append({"first": None if d is None else NAMES[d], "cost": _num(c.plan.cost), "score": _num(c.score),
+                      "prefix": [[x[0], x[1]] for x in c.plan.cells[1:5]]})
     best = ctx.best()
     gap = None
     if ctx.local_first is not None and best is not None:

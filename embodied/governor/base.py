@@ -30,14 +30,12 @@ class Candidate:
 
     plan: Plan
     score: float
+    first: Cell | None = dataclasses.field(init=False)        # the first cell to enter
+    direction: int | None = dataclasses.field(init=False)     # the first step's direction
 
-    @property
-    def first(self) -> Cell | None:
-        return self.plan.first
-
-    @property
-    def direction(self) -> int | None:
-        return self.plan.first_direction()
+    def __post_init__(self) -> None:
+        self.first = self.plan.first
+        self.direction = self.plan.first_direction()
 
 
 def _score(c: Candidate) -> float:
