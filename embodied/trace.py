@@ -112,11 +112,21 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
 
 
 def _levenshtein(a: list, b: list) -> int:
+    """Edit distance (insert, delete, substitute) between two short sequences."""
     prev = list(range(len(b) + 1))
     for i, x in enumerate(a, 1):
         cur = [i]
+        left = i
         for j, y in enumerate(b, 1):
-            cur.append(min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (x != y)))
+            sub = prev[j - 1] + (x != y)
+            up = prev[j] + 1
+            best = left + 1
+            if up < best:
+                best = up
+            if sub < best:
+                best = sub
+            cur.append(best)
+            left = best
         prev = cur
     return prev[-1]
 
