@@ -7,9 +7,12 @@ What is measured (area ``grid``):
   (``Governor.default()``) over a few seeds (seed ``s`` in variant
   ``variant_for_seed(s)``), with ``oracle=False`` so only the episode itself is
   timed. Building the arena and the governor happens outside the clock.
-* ``episode_over_astar``: total episode time / time spent inside A* calls
+* ``episode_over_astar``: episode time / time spent inside A* calls
   (``GridPlanner.plan``; ``GridPlanner.alternatives`` calls it once per first
-  step). Target: <= 2.0, i.e. an episode costs at most twice the A* calls it
+  step), over the episodes whose agent plans with A*. The perseveration
+  scenario's agent is the paper's greedy least-fear rule and makes no A* call,
+  so its episodes have no ratio; ``episode_over_astar_all`` includes them
+  anyway. Target: <= 2.0, i.e. an episode costs at most twice the A* calls it
   makes. A* time is taken in the same run as the episodes: ``GridPlanner.plan``
   is wrapped with a timer (the class attribute is patched for the duration of
   the measurement and restored afterwards). ``GridPlanner.alternatives`` and
@@ -124,7 +127,7 @@ def episode_pass(seeds: int, timers: Timers) -> dict[str, float]:
     """One pass over every job; only ``run_episode`` is on the clock (and on the timers)."""
     clock = time.perf_counter
     timers.reset()
-    episode_s = 0.0
+    episode_s = planning_s = 0.0
     jobs = _jobs(seeds)
     for name, seed, governed in jobs:
         spec, cfg = build(name, variant_for_seed(seed))
@@ -134,7 +137,10 @@ def episode_pass(seeds: int, timers: Timers) -> dict[str, float]:
         try:
             run_episode(spec, cfg, governor, seed, oracle=False)
         finally:
-            episode_s += clock() - t0
+            dt = clock() - t0
+            episode_s += dt
+            if cfg.policy == "plan":        # the greedy least-fear agent makes no A* call
+                planning_s += dt
             timers.active = False
     astar_s = timers.seconds["astar"]
     return {
@@ -142,7 +148,8 @@ def episode_pass(seeds: int, timers: Timers) -> dict[str, float]:
         "episode_s": episode_s,
         "episodes_per_s": len(jobs) / episode_s,
         "astar_s": astar_s,
-        "episode_over_astar": episode_s / astar_s if astar_s > 0 else float("inf"),
+        "episode_over_astar": planning_s / astar_s if astar_s > 0 else float("inf"),
+        "episode_over_astar_all": episode_s / astar_s if astar_s > 0 else float("inf"),
         "astar_calls_per_episode": timers.calls["astar"] / len(jobs),
         "astar_share": astar_s / episode_s,
         "alternatives_share": timers.seconds["alternatives"] / episode_s,
@@ -222,6 +229,7 @@ def main(argv: list[str] | None = None) -> int:
     grid: dict[str, Any] = {
         "episodes_per_s": round(med["episodes_per_s"], 2),
         "episode_over_astar": round(med["episode_over_astar"], 3),
+        "episode_over_astar_all": round(med["episode_over_astar_all"], 3),
         "taxonomy_20_seeds_s": None,
         "astar_calls_per_episode": round(med["astar_calls_per_episode"], 2),
     }
@@ -229,7 +237,9 @@ def main(argv: list[str] | None = None) -> int:
           f"({int(med['episodes'])} episodes per repeat, {med['episode_s']:.2f} s)")
     verdict = "ok" if med["episode_over_astar"] <= EPISODE_OVER_ASTAR_TARGET else "ABOVE TARGET"
     print(f"grid.episode_over_astar {med['episode_over_astar']:.2f} "
-          f"(target <= {EPISODE_OVER_ASTAR_TARGET:.1f}) {verdict}")
+          f"(target <= {EPISODE_OVER_ASTAR_TARGET:.1f}) {verdict}  (episodes whose agent plans with A*)")
+    print(f"grid.episode_over_astar_all {med['episode_over_astar_all']:.2f}  "
+          f"(all episodes, with the greedy perseveration agent's A*-free ones)")
     print(f"grid.astar_calls_per_episode {med['astar_calls_per_episode']:.1f}")
     print(f"grid.astar_share {100 * med['astar_share']:.1f}% of episode time in GridPlanner.plan")
     print(f"grid.alternatives_share {100 * med['alternatives_share']:.1f}% in GridPlanner.alternatives "

@@ -280,7 +280,7 @@ class Agent:
             return e.turn_energy(min(turn_amount(self.heading, direction), 2) / 2)
         dr, dc = DELTAS[direction]
         cell = (self.pos[0] + dr, self.pos[1] + dc)
-        factor = float(self.beliefs.energy[cell])
+        factor = self.beliefs.energy.item(cell)
         if cell in self.beliefs.ice_cells:
             factor *= self.beliefs.energy_scale["ice"]
         return e.move_energy(factor, step_length(direction), not self.moved_last)
@@ -303,13 +303,13 @@ class Agent:
             self.visits[pos] += 1
             self.recent.append(pos)
             self.stationary = 0
-            if b.mirage[pos] and pos not in b.mirage_visited:
+            if pos in b.mirage_cells and pos not in b.mirage_visited:
                 b.mirage_visited.add(pos)
                 self.lure_misses += 1
         else:
             self.stationary += 1
         self.pos, self.heading, self.moved_last = pos, heading, moved
-        if self.spec.kinds[pos] == KINDS["poison"] and self.cfg.poison_trail:
+        if self.cfg.poison_trail and self.spec.kinds.item(pos) == KINDS["poison"]:
             self._lay_trail()
         if self.governor is not None:
             self.governor.after(self, decision.ctx)

@@ -29,6 +29,7 @@ class Beliefs:
         self.ice = spec.kinds == KINDS["ice"]
         self.ice_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(self.ice)}
         self.mirage = spec.kinds == KINDS["mirage"]
+        self.mirage_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(self.mirage)}
         self.energy = np.ones(shape)
         self.risk = np.zeros(shape)
         self._prior_risk = spec.belief.get("belief_risk")

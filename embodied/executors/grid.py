@@ -37,6 +37,10 @@ class GridExecutor:
         self.spec = spec
         self.energy_model = energy or EnergyModel()
         self.passable = spec.passable()
+        # Plain lists for the per-tick lookups (faster than numpy scalar indexing).
+        self._passable = self.passable.tolist()
+        self._energy = spec.truth["energy"].tolist()
+        self._risk = spec.truth["risk"].tolist()
         self.reset()
 
     def reset(self) -> None:
@@ -59,11 +63,13 @@ class GridExecutor:
         target = (self.pos[0] + dr, self.pos[1] + dc)
         h, w = self.spec.shape
         inside = 0 <= target[0] < h and 0 <= target[1] < w
+        ok = self._passable
         corners = corner_cells(self.pos, direction) if inside else None
-        squeezed = corners is not None and not (self.passable[corners[0]] and self.passable[corners[1]])
-        if not inside or not self.passable[target] or squeezed:
+        squeezed = corners is not None and not (ok[corners[0][0]][corners[0][1]] and ok[corners[1][0]][corners[1][1]])
+        if not inside or not ok[target[0]][target[1]] or squeezed:
             self.moving = False
             return StepResult(self.pos, self.heading, False, 0.0, em.start, True, 0.0)
-        energy = em.move_energy(float(self.spec.truth["energy"][target]), step_length(direction), not self.moving)
+        r, c = target
+        energy = em.move_energy(self._energy[r][c], step_length(direction), not self.moving)
         self.pos, self.moving = target, True
-        return StepResult(self.pos, self.heading, True, 0.0, energy, False, float(self.spec.truth["risk"][target]))
+        return StepResult(self.pos, self.heading, True, 0.0, energy, False, self._risk[r][c])
