@@ -8,6 +8,8 @@ uses: one unit of time, plus energy, risk, memory and uncertainty terms.
 """
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from ..arena import KINDS, ArenaSpec
@@ -15,6 +17,15 @@ from .config import AgentConfig
 
 Cell = tuple[int, int]
 TIME_COST = 1.0  # cost of one tick [cost units]; energy is in units of one nominal move
+
+
+@functools.lru_cache(maxsize=1024)
+def _beyond(shape: tuple[int, int], pos: Cell, radius: int) -> np.ndarray:
+    """(H, W) bool: cells farther than ``radius`` (Chebyshev) from ``pos``."""
+    rows, cols = np.indices(shape)
+    far = np.maximum(abs(rows - pos[0]), abs(cols - pos[1])) > radius
+    far.flags.writeable = False
+    return far
 
 
 class Beliefs:
@@ -123,8 +134,13 @@ class Beliefs:
             if len(self._static) > 8:
                 self._static.clear()
             self._static[key] = cost
-        if soft and (self.agent_jitter or cfg.recency_penalty):
-            return np.where(self.blocked, np.inf, cost * self.noise + self.recency)
+        # Jitter factors lie in [0.1, 1.9] (amplitude at most 0.9) and recency is
+        # non-negative, so blocked cells stay infinite and no cost turns negative.
+        if soft and self.agent_jitter:
+            cost = cost * self.noise
+            return cost + self.recency if cfg.recency_penalty else cost
+        if soft and cfg.recency_penalty:
+            return cost + self.recency
         return cost
 
     def _static_cost(self, pos: Cell, rw: float, mw: float, pen: float, horizon: int | None) -> np.ndarray:
@@ -133,8 +149,7 @@ class Beliefs:
             energy = np.where(self.ice & self.known, energy * self.energy_scale["ice"], energy)
         risk = self.risk
         if horizon is not None:
-            rows, cols = np.indices(self.known.shape)
-            far = np.maximum(abs(rows - pos[0]), abs(cols - pos[1])) > horizon
+            far = _beyond(self.known.shape, pos, horizon)
             energy = np.where(far, 1.0, energy)
             risk = np.where(far, 0.0, risk)
         cost = TIME_COST + energy + rw * risk
