@@ -68,7 +68,7 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
     for c in ctx.candidates[:3]:
         d = c.direction
         plans.append({"first": None if d is None else NAMES[d], "cost": _num(c.plan.cost), "score": _num(c.score),
-                      "prefix": [[x[0], x[1]] for x in c.plan.cells[1:5]]})
+                      "prefix": list(map(list, c.plan.cells[1:5]))})
     best = ctx.best()
     gap = None
     if ctx.local_first is not None and best is not None:
@@ -91,7 +91,7 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
         "t": t, "pos": list(ctx.pos), "heading": _name(ctx.heading), "action": action,
         "dir": _name(decision.direction) if result.moved else None, "moved": result.moved,
         "turned": result.turned, "first": _name(chosen.direction) if chosen is not None else None,
-        "plans": plans, "prefix_dirs": [NAMES[d] for d in chosen.plan.directions(6)] if chosen else [],
+        "plans": plans, "prefix_dirs": [NAMES[d] for d in chosen.plan.directions(6)] if chosen is not None else [],
         "replanned": decision.replanned, "switched": ctx.switched,
         "gain": _num(inc.score - chosen.score) if inc is not None and chosen is not None else None,
         "chosen_cost": _num(chosen.score) if chosen is not None else None,

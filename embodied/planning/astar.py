@@ -60,7 +60,8 @@ class Plan:
     def directions(self, limit: int | None = None) -> list[int]:
         """Directions of the moves, optionally only the first ``limit``."""
         cells = self.cells if limit is None else self.cells[:limit + 1]
-        return [_DELTA_INDEX[(b[0] - a[0], b[1] - a[1])] for a, b in zip(cells, cells[1:])]
+        index = _DELTA_INDEX
+        return [index[(b[0] - a[0], b[1] - a[1])] for a, b in zip(cells, cells[1:])]
 
 
 @functools.lru_cache(maxsize=64)
