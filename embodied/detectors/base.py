@@ -56,7 +56,9 @@ class WindowCounts:
     One instance is shared by all detectors of a bank: a record's features are
     computed once, and the count of any feature over any window is O(1).
     ``features`` adds detector-specific ones (named ``detector.key``), each a
-    function of the records so far that scores the newest one.
+    function of the records so far that scores the newest one. Each is called
+    exactly once per record, in order, so it may keep a running state (a run
+    length) in its closure; a bank builds fresh ones for every episode.
     """
 
     def __init__(self, features: dict[str, Feature] | None = None) -> None:

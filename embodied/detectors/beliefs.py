@@ -24,11 +24,14 @@ class BeliefIncoherence(Detector):
     min_gap: float = 0.5
 
     def features(self):
-        k, gap = self.min_run, self.min_gap
+        k, gap, state = self.min_run, self.min_gap, [0]     # the current run of mismatches
 
         def run(rs):
-            return len(rs) >= k and all(r["local_first"] is not None and r["global_first"] is not None
-                                        and r["local_first"] != r["global_first"] for r in rs[-k:])
+            r = rs[-1]
+            mismatch = r["local_first"] is not None and r["global_first"] is not None \
+                and r["local_first"] != r["global_first"]
+            state[0] = state[0] + 1 if mismatch else 0
+            return state[0] >= k
 
         def wide(rs):
             g = rs[-1]["rationale_gap"]

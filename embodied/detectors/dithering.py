@@ -61,10 +61,12 @@ class TieBreakThrash(Detector):
     min_run: int = 2
 
     def features(self):
-        k = self.min_run
+        k, state = self.min_run, [0]          # the current run of flips under a near-tie
 
         def run(rs):
-            return len(rs) >= k and all(r["flip"] and r["near_tie"] for r in rs[-k:])
+            r = rs[-1]
+            state[0] = state[0] + 1 if r["flip"] and r["near_tie"] else 0
+            return state[0] >= k
         return {"run": run}
 
     def trigger(self):
@@ -80,7 +82,8 @@ class TieBreakThrash(Detector):
 @dataclasses.dataclass
 class CorridorThrashing(Detector):
     """Route class (which side of the straight line to the goal) alternates under a near-tie
-    with shallow penetration: the robot never gets ``min_depth`` moves past a switch."""
+    with shallow penetration: within the window the robot is never ``min_depth``
+    moves past its last route switch."""
 
     name = "corridor_thrashing"
     window: int = 12
@@ -88,17 +91,12 @@ class CorridorThrashing(Detector):
     min_depth: int = 2
 
     def features(self):
-        depth, window = self.min_depth, self.window
+        depth, since = self.min_depth, [0]    # moves since the last route switch
 
         def deep(rs):
-            moves = 0
-            for r in reversed(rs[-window:]):
-                moves += r["moved"]
-                if moves >= depth:
-                    return True
-                if r["route_flip"]:
-                    return False
-            return False
+            r = rs[-1]
+            since[0] = (0 if r["route_flip"] else since[0]) + r["moved"]
+            return since[0] >= depth
         return {"deep": deep}
 
     def trigger(self):
