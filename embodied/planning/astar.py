@@ -15,7 +15,6 @@ cost ways of reaching a node:
 """
 from __future__ import annotations
 
-import dataclasses
 import functools
 import heapq
 import math
