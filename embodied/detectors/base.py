@@ -24,7 +24,7 @@ def _prev(recs: list[dict[str, Any]], k: int = 1) -> dict[str, Any] | None:
 
 #: Per-record features every detector may count over its window (see ``WindowCounts``).
 FEATURE_NAMES: tuple[str, ...] = (
-    "flip_tie", "near_tie", "moved", "turned", "idle", "replanned", "revealed", "new_obs", "known_left",
+    "flip_tie", "near_tie", "moved", "turned", "idle", "replanned", "revealed", "new_obs", "unknown_left",
     "edit", "edit_sum", "both_planners", "mismatch", "route_flip", "route_flip_tie", "reversal", "retreat")
 
 

@@ -83,7 +83,7 @@ class ExplorationParalysis(Detector):
 
     def check(self, rec):
         n = self._n
-        if self.count("moved") or self.count("revealed") or self.count("known_left") < n:
+        if self.count("moved") or self.count("revealed") or self.count("unknown_left") < n:
             return None
         first = self.first()
         if rec["hunger"] <= first["hunger"] or self.count("replanned") < n - 1:
