@@ -258,6 +258,13 @@ def plan_cost(plan_cells: tuple[Cell, ...] | list[Cell], cost: np.ndarray,
     h = heading
     w = cost.shape[1]
     flat = costs_flat if costs_flat is not None else cost.ravel().tolist()
+    if not turn_cost:
+        for a, b in zip(plan_cells, plan_cells[1:]):
+            c = flat[b[0] * w + b[1]]
+            if c == math.inf:
+                return math.inf
+            total += c if a[0] == b[0] or a[1] == b[1] else c * 1.4142135623730951
+        return total
     for a, b in zip(plan_cells, plan_cells[1:]):
         c = flat[b[0] * w + b[1]]
         if c == math.inf:
