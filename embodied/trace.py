@@ -88,9 +88,10 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
     goal = goals[0] if len(goals) == 1 else min(
         goals, key=lambda g: abs(g[0] - ctx.pos[0]) + abs(g[1] - ctx.pos[1]))
     return {
-        "t": t, "pos": list(ctx.pos), "heading": _name(ctx.heading), "action": action,
-        "dir": _name(decision.direction) if result.moved else None, "moved": result.moved,
-        "turned": result.turned, "first": _name(chosen.direction) if chosen is not None else None,
+        "t": t, "pos": list(ctx.pos), "heading": None if ctx.heading is None else NAMES[ctx.heading],
+        "action": action, "dir": NAMES[decision.direction] if result.moved else None, "moved": result.moved,
+        "turned": result.turned,
+        "first": NAMES[chosen.direction] if chosen is not None and chosen.direction is not None else None,
         "plans": plans, "prefix_dirs": [NAMES[d] for d in chosen.plan.directions(6)] if chosen is not None else [],
         "replanned": decision.replanned, "switched": ctx.switched,
         "gain": _num(inc.score - chosen.score) if inc is not None and chosen is not None else None,

@@ -64,7 +64,7 @@ class GridExecutor:
         h, w = self.spec.shape
         inside = 0 <= target[0] < h and 0 <= target[1] < w
         ok = self._passable
-        corners = corner_cells(self.pos, direction) if inside else None
+        corners = corner_cells(self.pos, direction) if inside and direction % 2 else None
         squeezed = corners is not None and not (ok[corners[0][0]][corners[0][1]] and ok[corners[1][0]][corners[1][1]])
         if not inside or not ok[target[0]][target[1]] or squeezed:
             self.moving = False
