@@ -1,0 +1,84 @@
+"""Jerk-limited trajectories through grid waypoints with Ruckig (community edition, offline).
+
+Ruckig's intermediate-waypoint feature needs its cloud service, so a path is a
+chain of state-to-state segments. A waypoint the path goes straight through is
+passed at ``pass_speed``; at a corner the robot stops (a differential drive
+turns in place there). The chain's duration is the predicted time.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+from ruckig import InputParameter, Result, Ruckig, Trajectory
+
+Point = tuple[float, float]
+
+
+@dataclasses.dataclass(frozen=True)
+class Limits:
+    """Per-axis limits of the reference: velocity [m/s], acceleration [m/s^2], jerk [m/s^3]."""
+
+    max_velocity: float = 0.5
+    max_acceleration: float = 1.0
+    max_jerk: float = 4.0
+    pass_speed: float = 0.4
+
+    def __post_init__(self) -> None:
+        for name in ("max_velocity", "max_acceleration", "max_jerk"):
+            v = getattr(self, name)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ValueError(f"limits.{name}: expected a positive number, got {v!r}")
+        if not 0 <= self.pass_speed <= self.max_velocity:
+            raise ValueError(f"limits.pass_speed: expected a number in [0, max_velocity], got {self.pass_speed!r}")
+
+
+class WaypointPath:
+    """A chain of Ruckig segments from waypoint to waypoint, sampled by time."""
+
+    def __init__(self, waypoints: list[Point], limits: Limits | None = None) -> None:
+        if len(waypoints) < 2:
+            raise ValueError("waypoints: need at least two points")
+        self.limits = limits or Limits()
+        self.segments: list[tuple[float, Trajectory]] = []   # (start time, trajectory)
+        otg = Ruckig(2)
+        lim = self.limits
+        velocity = [0.0, 0.0]
+        t = 0.0
+        for i in range(1, len(waypoints)):
+            a, b = waypoints[i - 1], waypoints[i]
+            target_v = [0.0, 0.0]
+            if i + 1 < len(waypoints) and _straight(a, b, waypoints[i + 1]):
+                d = math.dist(a, b)
+                target_v = [lim.pass_speed * (b[0] - a[0]) / d, lim.pass_speed * (b[1] - a[1]) / d]
+            inp = InputParameter(2)
+            inp.current_position, inp.current_velocity, inp.current_acceleration = list(a), velocity, [0.0, 0.0]
+            inp.target_position, inp.target_velocity, inp.target_acceleration = list(b), target_v, [0.0, 0.0]
+            inp.max_velocity = [lim.max_velocity] * 2
+            inp.max_acceleration = [lim.max_acceleration] * 2
+            inp.max_jerk = [lim.max_jerk] * 2
+            traj = Trajectory(2)
+            result = otg.calculate(inp, traj)
+            if result not in (Result.Working, Result.Finished):
+                raise ValueError(f"trajectory: Ruckig could not join {a} to {b} ({result})")
+            self.segments.append((t, traj))
+            t += traj.duration
+            velocity = target_v
+        self.duration = t
+
+    def at_time(self, t: float) -> tuple[Point, Point]:
+        """Reference position [m] and velocity [m/s] at time ``t`` [s] (held at the end)."""
+        t = min(max(t, 0.0), self.duration)
+        for start, traj in reversed(self.segments):
+            if t >= start:
+                pos, vel, _ = traj.at_time(min(t - start, traj.duration))
+                return (pos[0], pos[1]), (vel[0], vel[1])
+        raise AssertionError("unreachable")
+
+
+def _straight(a: Point, b: Point, c: Point) -> bool:
+    """Do a -> b and b -> c point the same way?"""
+    u = (b[0] - a[0], b[1] - a[1])
+    v = (c[0] - b[0], c[1] - b[1])
+    nu, nv = math.hypot(*u), math.hypot(*v)
+    return nu > 0 and nv > 0 and abs(u[0] * v[0] + u[1] * v[1] - nu * nv) < 1e-9 * nu * nv
