@@ -73,7 +73,8 @@ def test_energy_integral_matches_constant_torque_work():
     assert meter.joules == pytest.approx(work, rel=0.01)
 
 
-def test_divergence_is_reported():
+def test_divergence_is_reported(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)             # MuJoCo logs the warning to MUJOCO_LOG.TXT in the cwd
     xml = """<mujoco><option timestep="0.05"/><worldbody><body><joint type="slide" axis="1 0 0" stiffness="1e9"/>
       <geom type="box" size="0.1 0.1 0.1" mass="0.001"/></body></worldbody></mujoco>"""
     m = mujoco.MjModel.from_xml_string(xml)
