@@ -48,13 +48,15 @@ def _prepare_file(path: str, force: bool) -> Path:
         raise CliError(f"--out: {path!r} already exists (use --force to replace it)")
     if p.exists() and p.is_dir():
         raise CliError(f"--out: {path!r} is a directory, expected a file")
-    parent = p.parent if str(p.parent) else Path(".")
-    try:
-        parent.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise CliError(f"--out: cannot create {str(parent)!r} ({e.strerror})") from None
+    parent = _make_dir(p.parent if str(p.parent) else Path("."))
     if not os.access(parent, os.W_OK):
         raise CliError(f"--out: {str(parent)!r} is not writable")
+    probe = p.with_name(f".{p.name}.probe")     # writing is the only sure test (root passes os.access)
+    try:
+        probe.write_text("")
+        probe.unlink()
+    except OSError as e:
+        raise CliError(f"--out: cannot write {str(p)!r} ({e.strerror})") from None
     return p
 
 
@@ -181,12 +183,6 @@ def cmd_taxonomy(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise CliError(f"--workers: expected a positive integer, got {args.workers}")
     path = _prepare_file(args.out, args.force)
-    probe = path.with_name(f".{path.name}.probe")
-    try:
-        probe.write_text("")
-        probe.unlink()
-    except OSError as e:
-        raise CliError(f"--out: cannot write {str(path)!r} ({e.strerror})") from None
     traces = _check_dir(args.traces, args.force, "--traces") if args.traces else None
     results = run_all(args.seeds, args.workers)
     t = table(results, args.seeds, args.physics)
