@@ -22,7 +22,6 @@ from .executors import GridExecutor
 from .geometry import DELTAS, corner_cells, directions, turn_ticks
 from .governor import Governor
 from .summary import path_length, summarize, true_cost_of
-from .planning.astar import _DELTA_INDEX
 from .trace import add_derived, make_record
 
 Cell = tuple[int, int]
@@ -66,10 +65,10 @@ class Episode:
     summary: dict[str, Any]
 
 
-def _predicted_ticks(cells: tuple, heading: int | None) -> float:
+def _predicted_ticks(plan, heading: int | None) -> float:
+    """Ticks to follow ``plan`` from ``heading``: one per move plus the turns in place."""
     ticks, h = 0, heading
-    for a, b in zip(cells, cells[1:]):
-        d = _DELTA_INDEX[(b[0] - a[0], b[1] - a[1])]
+    for d in plan.directions():
         ticks += 1 + turn_ticks(h, d)
         h = d
     return float(ticks)
@@ -128,7 +127,7 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
             break
         decision = agent.decide(t, new_cells, dist_rows[agent.pos[0]][agent.pos[1]])
         if predicted_ticks is None and decision.ctx.proposal is not None and cfg.policy == "plan":
-            predicted_ticks = _predicted_ticks(decision.ctx.proposal.plan.cells, agent.heading)
+            predicted_ticks = _predicted_ticks(decision.ctx.proposal.plan, agent.heading)
         result = executor.apply(decision.direction)
         agent.after_step(decision, result.pos, result.heading, result.moved, result.energy)
         new_cells, entered = agent.beliefs.observe(agent.pos, t + 1)

@@ -10,11 +10,11 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 from embodied.arena import KINDS, ArenaSpec  # noqa: E402
+from embodied.executors.mujoco.follow import RADIUS  # noqa: E402
 from embodied.executors.mujoco.mjcf import asset_dir, cell_centre  # noqa: E402
 from embodied.executors.mujoco.model import ModelError, load_model, reset_to_start  # noqa: E402
 from embodied.scenarios import build  # noqa: E402
 
-RADIUS = 0.05  # wheel radius [m], assets/diffdrive/README.md
 
 
 def model_and_data(spec):

@@ -39,8 +39,7 @@ class Beliefs:
         self.blocked = ~spec.passable() & self.known
         self.ice = spec.kinds == KINDS["ice"]
         self.ice_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(self.ice)}
-        self.mirage = spec.kinds == KINDS["mirage"]
-        self.mirage_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(self.mirage)}
+        self.mirage_cells = {tuple(int(v) for v in rc) for rc in np.argwhere(spec.kinds == KINDS["mirage"])}
         self.energy = np.ones(shape)
         self.risk = np.zeros(shape)
         self._prior_risk = spec.belief.get("belief_risk")
@@ -197,5 +196,5 @@ class Beliefs:
         value = self.cfg.mirage_value * self.mirage_scale
         if value <= 0:
             return []
-        cells = np.argwhere(self.mirage & self.known)
-        return [((int(r), int(c)), value) for r, c in cells if (int(r), int(c)) not in self.mirage_visited]
+        known = self.known
+        return [(c, value) for c in sorted(self.mirage_cells) if known[c] and c not in self.mirage_visited]
