@@ -1,9 +1,9 @@
 """The `embodied` command line; the only module that prints.
 
-    embodied run (--arena FILE | --scenario NAME) [--governor off|on|FILE] [--seed N] --out DIR
+    embodied run (--arena FILE | --scenario NAME) [--governor off|on|FILE] [--seed N] [--physics grid|mujoco] --out DIR
     embodied scenarios [list]
     embodied scenarios export NAME --out FILE.json
-    embodied taxonomy --seeds N --physics grid --out TABLE.json [--traces DIR] [--workers N]
+    embodied taxonomy --seeds N --physics grid|mujoco --out TABLE.json [--traces DIR] [--workers N]
 
 Bad input gets one line on stderr naming the field and the value, and exit code 2.
 Outputs are written to a temporary name and renamed, so nothing already there is
@@ -23,6 +23,7 @@ from typing import Any
 
 from .agent import AgentConfig
 from .arena import ArenaError, dumps, load
+from .episode import PHYSICS
 from .governor import Governor
 
 
@@ -124,7 +125,7 @@ def cmd_run(args: argparse.Namespace) -> int:
         cfg = AgentConfig.from_dict({**cfg.to_dict(), **overrides})
     governor = _governor(args.governor)
     out = _check_dir(args.out, args.force)
-    ep = run_episode(spec, cfg, governor, args.seed)
+    ep = run_episode(spec, cfg, governor, args.seed, physics=args.physics)
     _make_dir(out)
     try:
         write_jsonl(out / "trace.jsonl", ep.records)
@@ -146,6 +147,11 @@ def cmd_run(args: argparse.Namespace) -> int:
     regret = "n/a" if s["regret"] is None else f"{s['regret']:.3f}"
     print(f"{spec.name}: reached_goal={s['reached_goal']} ticks={s['ticks']} regret={regret} "
           f"detectors fired: {', '.join(fired) or 'none'}")
+    if "mujoco" in s:
+        mj = s["mujoco"]
+        print(f"mujoco: {mj['time_s']} s (predicted {mj['predicted_time_s']}), {mj['joules']} J (predicted "
+              f"{mj['predicted_joules']}), rho time {mj['rho_time']} energy {mj['rho_energy']}, "
+              f"estimate gap max {mj['est_gap_max']} m" + (f", diverged: {mj['diverged']}" if mj["diverged"] else ""))
     print(f"wrote {out}/trace.jsonl and {out}/summary.json")
     return 0
 
@@ -176,15 +182,13 @@ def cmd_scenarios(args: argparse.Namespace) -> int:
 
 def cmd_taxonomy(args: argparse.Namespace) -> int:
     from .taxonomy import format_table, run_all, table, write_traces
-    if args.physics != "grid":
-        raise CliError(f"--physics: {args.physics!r} is not available yet (only 'grid'; MuJoCo comes with the embodied executor)")
     if args.seeds < 1:
         raise CliError(f"--seeds: expected a positive integer, got {args.seeds}")
     if args.workers < 1:
         raise CliError(f"--workers: expected a positive integer, got {args.workers}")
     path = _prepare_file(args.out, args.force)
     traces = _check_dir(args.traces, args.force, "--traces") if args.traces else None
-    results = run_all(args.seeds, args.workers)
+    results = run_all(args.seeds, args.workers, args.physics)
     t = table(results, args.seeds, args.physics)
     _write_atomic(path, json.dumps(t, indent=1))
     if traces is not None:
@@ -214,7 +218,7 @@ def parser() -> argparse.ArgumentParser:
     r.add_argument("--governor", default="off", help="off, on (the hand-written governor) or a JSON lever file")
     r.add_argument("--agent", help="JSON file of agent settings overriding the scenario's")
     r.add_argument("--seed", type=int, default=0)
-    r.add_argument("--physics", default="grid", choices=["grid"])
+    r.add_argument("--physics", default="grid", choices=PHYSICS)
     r.add_argument("--out", required=True, help="output directory")
     r.add_argument("--force", action="store_true", help="write into a non-empty output directory")
     r.add_argument("--show", action="store_true", help="print the arena with the path taken")
@@ -228,7 +232,7 @@ def parser() -> argparse.ArgumentParser:
     s.set_defaults(func=cmd_scenarios)
     t = sub.add_parser("taxonomy", help="the taxonomy table over many seeds")
     t.add_argument("--seeds", type=int, default=20)
-    t.add_argument("--physics", default="grid")
+    t.add_argument("--physics", default="grid", choices=PHYSICS)
     t.add_argument("--out", required=True, help="table JSON file")
     t.add_argument("--traces", help="directory for every episode's trace and summary")
     t.add_argument("--workers", type=int, default=1, help="worker processes (spawn); results do not depend on it")

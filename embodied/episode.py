@@ -1,6 +1,10 @@
-"""The tick loop of one grid episode, and its oracle.
+"""The tick loop of one episode, and its oracle.
 
-observe -> decide (agent + governor) -> execute (grid) -> record -> detectors.
+observe -> decide (agent + governor) -> execute (grid or MuJoCo) -> record -> detectors.
+With ``physics="mujoco"`` each tick's action is played by the robot in MuJoCo
+(``executors/mujoco/executor.py``: one tick per completed action), energies are
+the calibrated physical ones in nominal-move units, and the oracle runs on the
+same physics.
 The oracle is the default agent on the truth map (no belief priors, no scripts,
 no knobs); for arenas with fog it keeps the fog and the agent's sensing radius
 (the plain agent with the same sensing).
@@ -25,6 +29,9 @@ from .summary import path_length, summarize, true_cost_of
 from .trace import add_derived, make_record
 
 Cell = tuple[int, int]
+
+#: The executors an episode can run on.
+PHYSICS = ("grid", "mujoco")
 
 
 def distance_map(spec: ArenaSpec, connectivity: int = 4) -> np.ndarray:
@@ -86,8 +93,8 @@ def oracle_config(cfg: AgentConfig) -> AgentConfig:
 
 def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Governor | None = None,
                 seed: int = 0, oracle: dict[str, Any] | bool = True,
-                energy: EnergyModel | None = None) -> Episode:
-    """Run one grid episode.
+                energy: EnergyModel | None = None, physics: str = "grid", settings=None) -> Episode:
+    """Run one episode.
 
     Args:
         spec: the arena.
@@ -96,23 +103,38 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         seed: seed of the episode's generator (jitter).
         oracle: True to run the oracle for regret, False for none, or a
             precomputed oracle dict (``true_cost``, ``path_length``).
-        energy: energy model (defaults).
+        energy: energy model (grid defaults, or the calibrated one under MuJoCo).
+        physics: "grid" (kinematic) or "mujoco" (the physical robot).
+        settings: ``PhysicsSettings`` for MuJoCo (defaults if None).
     """
+    if physics not in PHYSICS:
+        raise ValueError(f"physics: expected one of {', '.join(PHYSICS)}, got {physics!r}")
     cfg = cfg or AgentConfig()
     # The generator only feeds jitter draws; arenas without jitter skip its cost.
     jitter = any(p["type"] == "jitter" for p in spec.perturbations)
     rng = np.random.default_rng(seed) if jitter else None
-    executor = GridExecutor(spec, energy)
+    calibration = None
+    if physics == "mujoco":
+        from .executors.mujoco import MujocoExecutor, PhysicsSettings, calibrate, physical_summary, plan_time
+        settings = settings or PhysicsSettings()
+        calibration = calibrate(settings)
+        energy = energy or calibration.energy
+        executor = MujocoExecutor(spec, energy, settings, seed, calibration.joules_per_unit)
+    else:
+        executor = GridExecutor(spec, energy)
     agent = Agent(spec, cfg, governor, rng, energy)
+    agent.track_continuation = physics == "mujoco"
     dist = distance_map(spec, cfg.connectivity)
     bank = DetectorBank()
     records: list[dict[str, Any]] = []
     if not np.isfinite(dist[spec.start]):
         summary = summarize([], False, bank.report(), None, None, 0, spec.cell_size)
         summary["infeasible"] = "no path from the start to any goal"
+        summary["physics"] = physics
         return Episode(records, summary)
     if oracle is True:
-        ora = run_episode(oracle_spec(spec), oracle_config(cfg), None, seed, oracle=False, energy=energy)
+        ora = run_episode(oracle_spec(spec), oracle_config(cfg), None, seed, oracle=False, energy=energy,
+                          physics=physics, settings=settings)
         oracle = {"true_cost": true_cost_of(ora.records, ora.summary["reached_goal"]),
                   "path_length": path_length(ora.records),
                   "energy": sum(r["energy"] for r in ora.records), "reached_goal": ora.summary["reached_goal"]}
@@ -120,7 +142,7 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         oracle = None
     new_cells, _ = agent.beliefs.observe(agent.pos, 0)
     reached = agent.pos in agent.goals
-    predicted_ticks = None
+    predicted_ticks = predicted_time = None
     dist_rows = dist.tolist()
     for t in range(cfg.max_ticks):
         if reached:
@@ -128,13 +150,20 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         decision = agent.decide(t, new_cells, dist_rows[agent.pos[0]][agent.pos[1]])
         if predicted_ticks is None and decision.ctx.proposal is not None and cfg.policy == "plan":
             predicted_ticks = _predicted_ticks(decision.ctx.proposal.plan, agent.heading)
-        result = executor.apply(decision.direction)
+            if calibration is not None:
+                predicted_time = plan_time(decision.ctx.proposal.plan.directions(), agent.heading, settings.limits,
+                                           spec.cell_size)
+        result = executor.apply(decision.direction, decision.continues)
         agent.after_step(decision, result.pos, result.heading, result.moved, result.energy)
         new_cells, entered = agent.beliefs.observe(agent.pos, t + 1)
         rec = make_record(t, decision, result, agent, dist_rows[result.pos[0]][result.pos[1]], entered, len(new_cells))
         add_derived(records[-1] if records else None, rec)
         records.append(rec)
         reached = result.pos in agent.goals
+        if result.physics is not None:
+            rec.update(result.physics)
+            if result.physics["diverged"]:
+                break
     # The detectors are online: they read the records in order, one at a time.
     # Nothing inside the tick loop reads their state, so they take the stream
     # after the loop, which gives the same reports and is faster.
@@ -142,6 +171,9 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         bank.update(rec)
     calls = agent.planner.calls + sum(p.calls for p in agent._lure_planners.values())
     summary = summarize(records, reached, bank.report(), oracle, predicted_ticks, calls, spec.cell_size)
+    summary["physics"] = physics
+    if calibration is not None:
+        summary.update(physical_summary(records, executor, predicted_time, calibration))
     return Episode(records, summary)
 
 

@@ -52,33 +52,34 @@ class Job:
     scenario: str
     seed: int
     governed: bool
+    physics: str = "grid"
 
 
 def run_job(job: Job) -> dict[str, Any]:
     """One episode of the table; returns its summary and trace."""
     spec, cfg = build(job.scenario, variant_for_seed(job.seed))
-    ep = run_episode(spec, cfg, Governor.default() if job.governed else None, job.seed)
+    ep = run_episode(spec, cfg, Governor.default() if job.governed else None, job.seed, physics=job.physics)
     return {"scenario": job.scenario, "seed": job.seed, "governed": job.governed,
             "variant": variant_for_seed(job.seed), "summary": ep.summary, "records": ep.records}
 
 
-def jobs(seeds: int) -> list[Job]:
+def jobs(seeds: int, physics: str = "grid") -> list[Job]:
     out = []
     for s in BEHAVIOUR_SCENARIOS + CLEAN_CONTROLS:
         for seed in range(seeds):
             for governed in (False, True):
-                out.append(Job(s.name, seed, governed))
+                out.append(Job(s.name, seed, governed, physics))
     return out
 
 
-def run_all(seeds: int, workers: int = 1) -> list[dict[str, Any]]:
+def run_all(seeds: int, workers: int = 1, physics: str = "grid") -> list[dict[str, Any]]:
     """Run every job; the result order (and content) is the same for any worker count."""
-    todo = jobs(seeds)
+    todo = jobs(seeds, physics)
     if workers <= 1:
         return [run_job(j) for j in todo]
     ctx = multiprocessing.get_context("spawn")
     with ctx.Pool(workers) as pool:
-        return pool.map(run_job, todo, chunksize=8)
+        return pool.map(run_job, todo, chunksize=8 if physics == "grid" else 1)
 
 
 def _metric(summary: dict[str, Any], behaviour: str) -> float | None:

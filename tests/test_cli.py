@@ -307,10 +307,14 @@ def test_subprocess_bad_arena_exits_2_with_one_line(tmp_path):
 
 
 # ============================================================= taxonomy
-def test_taxonomy_unknown_physics(tmp_path, capsys):
+@pytest.mark.parametrize("command", ["taxonomy", "run"])
+def test_unknown_physics(tmp_path, capsys, command):
     out = tmp_path / "t.json"
-    assert main(["taxonomy", "--physics", "mujoco", "--seeds", "1", "--out", str(out)]) == 2
-    error_line(capsys, "--physics", "mujoco")
+    extra = ["--seeds", "1"] if command == "taxonomy" else ["--scenario", "clean_open"]
+    with pytest.raises(SystemExit) as exc:
+        main([command, "--physics", "bullet", *extra, "--out", str(out)])
+    assert exc.value.code == 2
+    error_line(capsys, "--physics", "bullet")
     assert not out.exists()
 
 

@@ -13,6 +13,7 @@ from embodied.arena import KINDS, ArenaSpec  # noqa: E402
 from embodied.executors.mujoco.follow import RADIUS  # noqa: E402
 from embodied.executors.mujoco.mjcf import asset_dir, cell_centre  # noqa: E402
 from embodied.executors.mujoco.model import ModelError, load_model, reset_to_start  # noqa: E402
+from embodied.executors.mujoco.physics import FloorFriction  # noqa: E402
 from embodied.scenarios import build  # noqa: E402
 
 
@@ -71,8 +72,10 @@ def slip_after_launch(tile_char):
     kinds = np.full((3, 7), KINDS["ice"] if tile_char == "~" else KINDS["free"])
     spec = ArenaSpec("slip", kinds, (1, 0), [(1, 6)], start_heading=2)
     m, d = model_and_data(spec)
+    floor = FloorFriction(m, spec.truth["friction"], spec.cell_size)
     for _ in range(300):
         d.ctrl[:] = [10.0, 10.0]
+        floor.update(d)
         mujoco.mj_step(m, d)
     rim = RADIUS * float(np.mean(d.sensor("left_speed").data.tolist() + d.sensor("right_speed").data.tolist()))
     ground = float(np.linalg.norm(d.sensor("base_vel").data[:2]))

@@ -13,11 +13,12 @@
       <default class="wheel">
         <joint type="hinge" axis="0 1 0"/>
         <geom type="cylinder" size="0.05 0.012" mass="0.15" friction="1.0 0.005 0.0001"
-              rgba="0.10 0.10 0.10 1" euler="1.5707963 0 0"/>
+              rgba="0.10 0.10 0.10 1" euler="1.5707963 0 0" conaffinity="1"/>
       </default>
       <default class="caster">
         <!-- priority 2 and condim 1: the caster slides without friction whatever the tile -->
-        <geom type="sphere" size="0.02" mass="0.05" priority="2" condim="1" rgba="0.6 0.6 0.6 1"/>
+        <geom type="sphere" size="0.02" mass="0.05" priority="2" condim="1" rgba="0.6 0.6 0.6 1"
+              contype="2" conaffinity="1"/>
       </default>
       <default class="drive">
         <velocity kv="0.3" forcerange="-0.5 0.5" ctrlrange="-20 20"/>
@@ -28,18 +29,21 @@
   <worldbody>
     <body name="base" pos="0 0 0.05" childclass="diffdrive">
       <freejoint name="root"/>
-      <geom name="chassis" class="chassis" size="0.14 0.10 0.03" pos="0.02 0 0.02"/>
+      <!-- centre of mass between the axle and the caster, so the robot rests on wheels and caster;
+           contype 3: the chassis also meets the floor if it ever tips -->
+      <geom name="chassis" class="chassis" size="0.14 0.10 0.03" pos="-0.04 0 0.02" contype="3"/>
       <site name="imu" pos="0 0 0.02"/>
       <camera name="follow" mode="trackcom" pos="-0.9 0 0.7" xyaxes="0 -1 0 0.6 0 0.8"/>
       <body name="left_wheel" pos="0 0.13 0">
         <joint name="left_wheel" class="wheel"/>
-        <geom name="left_wheel" class="wheel"/>
+        <!-- contype 2 / 4: each wheel touches only its own floor plane (floor_left / floor_right) -->
+        <geom name="left_wheel" class="wheel" contype="2"/>
       </body>
       <body name="right_wheel" pos="0 -0.13 0">
         <joint name="right_wheel" class="wheel"/>
-        <geom name="right_wheel" class="wheel"/>
+        <geom name="right_wheel" class="wheel" contype="4"/>
       </body>
-      <geom name="caster" class="caster" pos="-0.10 0 -0.03"/>
+      <geom name="caster" class="caster" pos="-0.14 0 -0.03"/>
     </body>
   </worldbody>
 

@@ -37,6 +37,7 @@ class Decision:
     memory_free_first: int | None = None
     memory_free_len: int | None = None
     plan_len: int | None = None
+    continues: bool = False          # a move whose plan goes straight on after it (physics passes through)
 
 
 def _cue_due(cue: dict, tick: int) -> bool:
@@ -59,6 +60,8 @@ class Agent:
                  rng: np.random.Generator | None, energy: EnergyModel | None = None) -> None:
         self.spec, self.cfg, self.governor, self.rng = spec, cfg, governor, rng
         self.energy = energy or EnergyModel()
+        #: Work out ``Decision.continues`` (the physical executor passes straight through such moves).
+        self.track_continuation = False
         self.goals = set(spec.goals)
         self.beliefs = Beliefs(spec, cfg)
         self.planner = GridPlanner(spec.shape, spec.goals, cfg.connectivity, cfg.tie_break)
@@ -251,8 +254,12 @@ class Agent:
             mf = self.memory_free_plan()
             if mf is not None:
                 mf_first, mf_len = mf.first_direction(), len(mf.cells) - 1
+        continues = False
+        if self.track_continuation and direction is not None and direction == self.heading:
+            dirs = chosen.plan.directions(2)
+            continues = len(dirs) > 1 and dirs[1] == direction
         return Decision(direction=direction, ctx=ctx, replanned=replanned,
-                        predicted_energy=self._predict_energy(direction), target=target,
+                        predicted_energy=self._predict_energy(direction, continues), target=target, continues=continues,
                         memory_free_first=mf_first, memory_free_len=mf_len,
                         plan_len=None if chosen is None else len(chosen.plan.cells) - 1)
 
@@ -272,7 +279,7 @@ class Agent:
             if chosen.score > worth:
                 ctx.idle, ctx.idle_reason = True, "not_worth_it"
 
-    def _predict_energy(self, direction: int | None) -> float:
+    def _predict_energy(self, direction: int | None, continues: bool = False) -> float:
         e = self.energy
         if direction is None:
             return e.idle
@@ -280,10 +287,10 @@ class Agent:
             return e.turn_energy(min(turn_amount(self.heading, direction), 2) / 2)
         dr, dc = DELTAS[direction]
         cell = (self.pos[0] + dr, self.pos[1] + dc)
-        factor = self.beliefs.energy.item(cell)
+        energy = e.move_energy(self.beliefs.energy.item(cell), step_length(direction), not self.moved_last, not continues)
         if cell in self.beliefs.ice_cells:
-            factor *= self.beliefs.energy_scale["ice"]
-        return e.move_energy(factor, step_length(direction), not self.moved_last)
+            energy *= self.beliefs.energy_scale["ice"]
+        return energy
 
     # ------------------------------------------------------------ after a step
     def after_step(self, decision: Decision, pos: Cell, heading: int | None, moved: bool,
@@ -293,7 +300,7 @@ class Agent:
         if moved:
             d = decision.direction
             if pos in b.ice_cells:
-                nominal = self.energy.move_energy(1.0, step_length(d), not self.moved_last)
+                nominal = self.energy.move_energy(1.0, step_length(d), not self.moved_last, not decision.continues)
                 self.surface_samples["ice"].append((energy_used, nominal))
             if self.incumbent is not None and len(self.incumbent.cells) > 1 and self.incumbent.cells[1] == pos:
                 self.incumbent = Plan(self.incumbent.cells[1:], 0.0)

@@ -28,6 +28,7 @@ class StepResult:
     energy: float          # [nominal-move units]
     bumped: bool
     risk: float            # true risk of the cell entered (0 if no move)
+    physics: dict | None = None   # physical measurements of the tick (MuJoCo executor)
 
 
 class GridExecutor:
@@ -48,8 +49,9 @@ class GridExecutor:
         self.heading: int = self.spec.start_heading
         self.moving = False
 
-    def apply(self, direction: int | None) -> StepResult:
-        """Execute one tick: idle (None), turn toward ``direction``, or move along it."""
+    def apply(self, direction: int | None, continues: bool = False) -> StepResult:
+        """Execute one tick: idle (None), turn toward ``direction``, or move along it.
+        ``continues`` (the plan goes straight on after this move) matters only to physics."""
         em = self.energy_model
         if direction is None:
             self.moving = False

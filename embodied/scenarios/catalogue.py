@@ -157,6 +157,8 @@ SCENARIOS: dict[str, Scenario] = {s.name: s for s in [
     Scenario("clean_corridor", None, "corridors of different lengths, default agent", {}),
     Scenario("clean_fog", None, "fog, plain sensing, default agent", {"sensing_radius": 1}),
     Scenario("clean_ice", None, "an ice band the planner knows", {}),
+    Scenario("metric_mismatch_control", None, "the metric-mismatch arena and agent with the ice made normal",
+             {"unmodelled_terrain": True}),
 ]}
 
 BEHAVIOUR_SCENARIOS = [s for s in SCENARIOS.values() if s.behaviour]

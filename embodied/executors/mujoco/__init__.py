@@ -1,9 +1,11 @@
-"""The MuJoCo executor (issue 3, in progress).
+"""The MuJoCo executor: the agent's actions played by a differential-drive robot.
 
-Done so far: the robot model and the arena builder (``mjcf`` is pure, ``model``
-compiles it), Ruckig references through waypoints (``trajectory``), the Kanayama
-tracking law (``control``), energy from actuator power and divergence checks
-(``physics``), and closed-loop path following (``follow``). Still to come: the
-executor that turns the agent's moves into paths, the EKF, slip per cell, and
-``--physics mujoco`` for ``run`` and ``taxonomy``.
+``mjcf`` builds the scene (pure), ``model`` compiles it, ``trajectory`` makes
+Ruckig references, ``control`` is the tracking law, ``ekf`` the pose estimate,
+``physics`` measures energy and divergence, ``executor`` plays one action per
+tick, ``calibration`` measures the predicted-energy model on nominal friction.
 """
+from .calibration import Calibration, calibrate
+from .executor import MujocoExecutor, PhysicsSettings, physical_summary, plan_time
+
+__all__ = ["Calibration", "calibrate", "MujocoExecutor", "PhysicsSettings", "physical_summary", "plan_time"]

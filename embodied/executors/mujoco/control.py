@@ -3,6 +3,9 @@
 Kanayama, Kimura, Miyazaki, Noguchi, "A stable tracking control method for an
 autonomous mobile robot", ICRA 1990: with the pose error (ex, ey, etheta) in the
 robot frame, v = v_r cos(etheta) + kx ex and w = w_r + v_r (ky ey + ktheta sin(etheta)).
+
+Kanayama's heading terms vanish at v_r = 0, so a turn in place would be open loop;
+``kturn sin(etheta)`` is added to w (a common variant) so the yaw is tracked there too.
 """
 from __future__ import annotations
 
@@ -12,11 +15,12 @@ import math
 
 @dataclasses.dataclass(frozen=True)
 class Gains:
-    """Kanayama gains: kx [1/s], ky [1/m^2], ktheta [1/m]."""
+    """Kanayama gains: kx [1/s], ky [1/m^2], ktheta [1/m], and kturn [1/s] for the yaw at rest."""
 
     kx: float = 2.0
     ky: float = 8.0
     ktheta: float = 4.0
+    kturn: float = 4.0
 
 
 def tracking_command(pose: tuple[float, float, float], ref: tuple[float, float, float],
@@ -29,7 +33,7 @@ def tracking_command(pose: tuple[float, float, float], ref: tuple[float, float, 
     ey = -s * (xr - x) + c * (yr - y)
     eth = math.atan2(math.sin(thr - th), math.cos(thr - th))
     v = v_ref * math.cos(eth) + gains.kx * ex
-    w = w_ref + v_ref * (gains.ky * ey + gains.ktheta * math.sin(eth))
+    w = w_ref + v_ref * (gains.ky * ey + gains.ktheta * math.sin(eth)) + gains.kturn * math.sin(eth)
     return v, w
 
 

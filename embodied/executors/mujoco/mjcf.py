@@ -6,9 +6,16 @@ Pure string building: no MuJoCo import. Grid cell (row, col) has its centre at
 north (row - 1) is +y and a heading index h (clockwise from north) is the yaw
 ``pi/2 - h * pi/4``.
 
-MuJoCo takes the larger friction of two touching geoms unless ``priority`` says
-otherwise, so tiles have ``priority="1"`` (the wheels' own friction does not win)
-and the caster ``priority="2" condim="1"`` (frictionless on every tile).
+The wheels do not touch the tiles. A wheel rolling over the seam between two box
+tiles catches the next box's edge (the soft contact lets it sink a fraction of a
+millimetre), and on ice it cannot climb out: the robot sticks at the border of
+the band. So the tiles are visual (and carry the friction of their cell), and
+each wheel rolls on its own floor plane, ``floor_left`` or ``floor_right``
+(collision bits 2 and 4), whose friction ``FloorFriction`` sets at every control
+tick to the friction of the tile under that wheel. MuJoCo takes the larger
+friction of two touching geoms unless ``priority`` says otherwise, so the floor
+planes have ``priority="1"`` (the wheels' own friction does not win) and the
+caster ``priority="2" condim="1"`` (frictionless on every tile).
 """
 from __future__ import annotations
 
@@ -69,12 +76,17 @@ def arena_xml(spec: ArenaSpec) -> str:
                 continue
             mu = float(friction[r, c])
             geoms.append(f'<geom name="tile_{r}_{c}" type="box" size="{half:.4f} {half:.4f} {TILE_HEIGHT}" '
-                         f'pos="{x:.4f} {y:.4f} {-TILE_HEIGHT}" priority="1" friction="{mu:.4f} 0.005 0.0001" '
-                         f'rgba="{KIND_RGBA.get(kind, KIND_RGBA[0])}"/>')
+                         f'pos="{x:.4f} {y:.4f} {-TILE_HEIGHT - 0.0005}" contype="0" conaffinity="0" '
+                         f'friction="{mu:.4f} 0.005 0.0001" rgba="{KIND_RGBA.get(kind, KIND_RGBA[0])}"/>')
     width, height = w * s, h * s
     t = 0.05
     walls = [("wall_south", width / 2, -t, width / 2 + 2 * t, t), ("wall_north", width / 2, height + t, width / 2 + 2 * t, t),
              ("wall_west", -t, height / 2, t, height / 2), ("wall_east", width + t, height / 2, t, height / 2)]
+    mu0 = float(friction[spec.start])
+    for side, bit in (("left", 2), ("right", 4)):
+        geoms.append(f'<geom name="floor_{side}" type="plane" size="{width / 2 + 1:.3f} {height / 2 + 1:.3f} 0.1" '
+                     f'pos="{width / 2:.4f} {height / 2:.4f} 0" contype="0" conaffinity="{bit}" priority="1" '
+                     f'friction="{mu0:.4f} 0.005 0.0001" solref="0.01 1" rgba="0 0 0 0"/>')
     for name, x, y, sx, sy in walls:
         geoms.append(f'<geom name="{name}" type="box" size="{sx:.4f} {sy:.4f} {BLOCK_HEIGHT}" '
                      f'pos="{x:.4f} {y:.4f} {BLOCK_HEIGHT}" rgba="0.3 0.3 0.3 1"/>')

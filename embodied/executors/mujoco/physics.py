@@ -1,4 +1,5 @@
-"""Physics-side measurements: energy from actuator power, and divergence checks."""
+"""Physics-side measurements and the floor: energy from actuator power, divergence
+checks, and the friction under each wheel."""
 from __future__ import annotations
 
 import mujoco
@@ -30,3 +31,27 @@ def divergence(data: mujoco.MjData) -> str | None:
         if data.warning[w].number > 0:
             return f"MuJoCo warning {mujoco.mjtWarning(w).name} at t={data.time:.3f} s"
     return None
+
+
+class FloorFriction:
+    """Sets each wheel's floor plane to the friction of the tile under that wheel.
+
+    Call ``update`` before stepping (the executor does at every control tick; the
+    robot moves under 1 cm between two calls at its top speed).
+    """
+
+    def __init__(self, model: mujoco.MjModel, friction: np.ndarray, cell_size: float) -> None:
+        self.model = model
+        self.friction = friction.tolist()
+        self.rows, self.cols = friction.shape
+        self.cell_size = cell_size
+        self.pairs = [(model.body(f"{side}_wheel").id, model.geom(f"floor_{side}").id) for side in ("left", "right")]
+
+    def update(self, data: mujoco.MjData) -> None:
+        s, h, w = self.cell_size, self.rows, self.cols
+        gf = self.model.geom_friction
+        for body, geom in self.pairs:
+            x, y = data.xpos[body][0], data.xpos[body][1]
+            r = min(max(int(h - y / s), 0), h - 1)
+            c = min(max(int(x / s), 0), w - 1)
+            gf[geom, 0] = self.friction[r][c]

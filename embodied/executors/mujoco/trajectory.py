@@ -23,9 +23,13 @@ class Limits:
     max_acceleration: float = 1.0
     max_jerk: float = 4.0
     pass_speed: float = 0.4
+    #: Turning in place: yaw rate [rad/s], yaw acceleration [rad/s^2], yaw jerk [rad/s^3].
+    turn_rate: float = 2.0
+    turn_acceleration: float = 4.0
+    turn_jerk: float = 20.0
 
     def __post_init__(self) -> None:
-        for name in ("max_velocity", "max_acceleration", "max_jerk"):
+        for name in ("max_velocity", "max_acceleration", "max_jerk", "turn_rate", "turn_acceleration", "turn_jerk"):
             v = getattr(self, name)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
                 raise ValueError(f"limits.{name}: expected a positive number, got {v!r}")
@@ -41,26 +45,15 @@ class WaypointPath:
             raise ValueError("waypoints: need at least two points")
         self.limits = limits or Limits()
         self.segments: list[tuple[float, Trajectory]] = []   # (start time, trajectory)
-        otg = Ruckig(2)
         lim = self.limits
-        velocity = [0.0, 0.0]
+        velocity: Point = (0.0, 0.0)
         t = 0.0
         for i in range(1, len(waypoints)):
             a, b = waypoints[i - 1], waypoints[i]
-            target_v = [0.0, 0.0]
+            target_v: Point = (0.0, 0.0)
             if i + 1 < len(waypoints) and _straight(a, b, waypoints[i + 1]):
-                d = math.dist(a, b)
-                target_v = [lim.pass_speed * (b[0] - a[0]) / d, lim.pass_speed * (b[1] - a[1]) / d]
-            inp = InputParameter(2)
-            inp.current_position, inp.current_velocity, inp.current_acceleration = list(a), velocity, [0.0, 0.0]
-            inp.target_position, inp.target_velocity, inp.target_acceleration = list(b), target_v, [0.0, 0.0]
-            inp.max_velocity = [lim.max_velocity] * 2
-            inp.max_acceleration = [lim.max_acceleration] * 2
-            inp.max_jerk = [lim.max_jerk] * 2
-            traj = Trajectory(2)
-            result = otg.calculate(inp, traj)
-            if result not in (Result.Working, Result.Finished):
-                raise ValueError(f"trajectory: Ruckig could not join {a} to {b} ({result})")
+                target_v = pass_velocity(a, b, lim.pass_speed)
+            traj = segment(a, velocity, b, target_v, lim)
             self.segments.append((t, traj))
             t += traj.duration
             velocity = target_v
@@ -74,6 +67,40 @@ class WaypointPath:
                 pos, vel, _ = traj.at_time(min(t - start, traj.duration))
                 return (pos[0], pos[1]), (vel[0], vel[1])
         raise AssertionError("unreachable")
+
+
+def pass_velocity(a: Point, b: Point, speed: float) -> Point:
+    """The velocity [m/s] of ``speed`` along a -> b."""
+    d = math.dist(a, b)
+    return (speed * (b[0] - a[0]) / d, speed * (b[1] - a[1]) / d)
+
+
+def segment(p0: Point, v0: Point, p1: Point, v1: Point, limits: Limits) -> Trajectory:
+    """One jerk-limited state-to-state segment in the plane (zero acceleration at both ends)."""
+    inp = InputParameter(2)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = list(p0), list(v0), [0.0, 0.0]
+    inp.target_position, inp.target_velocity, inp.target_acceleration = list(p1), list(v1), [0.0, 0.0]
+    inp.max_velocity = [limits.max_velocity] * 2
+    inp.max_acceleration = [limits.max_acceleration] * 2
+    inp.max_jerk = [limits.max_jerk] * 2
+    return _calculate(inp, 2, f"join {p0} to {p1}")
+
+
+def rotation(yaw0: float, yaw1: float, limits: Limits) -> Trajectory:
+    """A jerk-limited turn in place from ``yaw0`` to ``yaw1`` [rad], at rest at both ends."""
+    inp = InputParameter(1)
+    inp.current_position, inp.current_velocity, inp.current_acceleration = [yaw0], [0.0], [0.0]
+    inp.target_position, inp.target_velocity, inp.target_acceleration = [yaw1], [0.0], [0.0]
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = [limits.turn_rate], [limits.turn_acceleration], [limits.turn_jerk]
+    return _calculate(inp, 1, f"turn from {yaw0:.3f} to {yaw1:.3f} rad")
+
+
+def _calculate(inp: InputParameter, dofs: int, what: str) -> Trajectory:
+    traj = Trajectory(dofs)
+    result = Ruckig(dofs).calculate(inp, traj)
+    if result not in (Result.Working, Result.Finished):
+        raise ValueError(f"trajectory: Ruckig could not {what} ({result})")
+    return traj
 
 
 def _straight(a: Point, b: Point, c: Point) -> bool:

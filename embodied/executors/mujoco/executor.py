@@ -1,0 +1,437 @@
+"""The MuJoCo executor: the agent's grid actions played by the physical robot.
+
+Planning rate: the decision stack ticks once per completed action, as on the grid.
+An action is one of
+
+* **move** one cell: a Ruckig segment from the reference's current state to the
+  next cell's centre. When the agent's plan goes straight on after this cell the
+  segment ends at ``pass_speed`` (the next move continues seamlessly); otherwise
+  it ends at rest. The tick ends when the reference has arrived and, for a stop,
+  the robot is within ``arrive_tol`` of the centre.
+* **turn** in place by up to 90 degrees: if the robot is still moving (the plan
+  changed under it) it first brakes back to the cell centre, then a jerk-limited
+  yaw profile turns it. Hesitation and reversals are physical motion, with their
+  energy.
+* **idle**: the robot holds its pose for ``idle_s`` seconds.
+* **bump**: a move into a rock, a social cell or out of the arena is refused by
+  the motor controller; the robot holds for ``idle_s``.
+
+Between ticks the robot follows its reference at ``control_hz`` (Kanayama law on
+the EKF estimate, MuJoCo substeps in between). The reference is time-scaled: it
+slows down while the robot lags more than ``lag_free`` behind it (wheel spin on
+ice), so a slipping robot takes longer instead of being dragged off its path. An
+action that has not finished ``action_timeout_s`` after its reference ends is
+cut off (recorded as ``timeout``).
+
+Energy is integrated every physics step from |actuator force x velocity| and
+reported in nominal-move units (``EnergyModel`` calibrated on nominal friction,
+``calibration.py``). The cell the agent is in is the cell under the robot's true
+position; the estimate drives the controller, and the gap between the two is
+recorded.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import mujoco
+import numpy as np
+
+from ...arena import ArenaSpec
+from ...energy import EnergyModel
+from ...geometry import DELTAS, corner_cells, rotate_toward, turn_amount
+from ..grid import StepResult
+from .control import Gains, tracking_command, wheel_speeds
+from .ekf import Localizer
+from .follow import RADIUS, TRACK, WHEEL_LIMIT, robot_pose
+from .mjcf import cell_centre, heading_yaw
+from .model import load_model, reset_to_start
+from .physics import DIVERGENCE, FloorFriction
+from .trajectory import Limits, pass_velocity, rotation, segment
+
+Cell = tuple[int, int]
+
+#: Below this summed wheel/ground speed [m/s] a control tick adds nothing to the slip ratio.
+SLIP_MIN_SPEED = 0.02
+
+
+@dataclasses.dataclass(frozen=True)
+class PhysicsSettings:
+    """How the robot is driven and sensed."""
+
+    control_hz: float = 50.0        # tracking-law rate [Hz]
+    fix_hz: float = 5.0             # position-fix rate [Hz]
+    fix_sigma: float = 0.02         # position-fix noise, standard deviation [m]
+    gyro_sigma: float = 0.02        # yaw-rate noise per control tick, standard deviation [rad/s]
+    idle_s: float = 0.5             # an idle (or refused) tick [s]
+    action_timeout_s: float = 8.0   # longest wait after a reference ends [s]
+    arrive_tol: float = 0.05        # a stop has arrived within this distance [m]
+    yaw_tol: float = 0.08           # a turn has arrived within this yaw error [rad]
+    lag_free: float = 0.06          # lag behind the reference before it slows [m]
+    lag_span: float = 0.12          # further lag at which the reference stops [m]
+    yaw_lag_free: float = 0.15      # the same for the yaw [rad]
+    yaw_lag_span: float = 0.3
+    limits: Limits = Limits()
+    gains: Gains = Gains()
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, float) and not (math.isfinite(v) and v > 0):
+                raise ValueError(f"physics.{f.name}: expected a positive number, got {v!r}")
+
+
+def _wrap(a: float) -> float:
+    return math.atan2(math.sin(a), math.cos(a))
+
+
+class MujocoExecutor:
+    """Plays grid actions on the MuJoCo robot; ``apply`` returns a grid ``StepResult``
+    whose ``physics`` dict holds the tick's physical measurements."""
+
+    def __init__(self, spec: ArenaSpec, energy: EnergyModel, settings: PhysicsSettings | None = None,
+                 seed: int = 0, joules_per_unit: float = 1.0) -> None:
+        self.spec = spec
+        self.settings = settings or PhysicsSettings()
+        self.energy_model = energy
+        self.joules_per_unit = joules_per_unit
+        self.model = load_model(spec)
+        self.data = mujoco.MjData(self.model)
+        self.passable = spec.passable().tolist()
+        self._risk = spec.truth["risk"].tolist()
+        self._seed = seed
+        m = self.model
+        self.substeps = max(1, round(1.0 / (self.settings.control_hz * m.opt.timestep)))
+        self.dt = self.substeps * m.opt.timestep
+        self._fix_every = max(1, round(1.0 / (self.settings.fix_hz * self.dt)))
+        self._wheel_dofs = [m.jnt_dofadr[m.joint(n).id] for n in ("left_wheel", "right_wheel")]
+        self.floor = FloorFriction(m, spec.truth["friction"], spec.cell_size)
+        self.reset()
+
+    # ------------------------------------------------------------------ state
+    def reset(self) -> None:
+        reset_to_start(self.model, self.data)
+        self._warnings = [self.data.warning[w] for w in DIVERGENCE]
+        self.rng = np.random.default_rng(self._seed)
+        self._gyro: list[float] = []
+        self.pos: Cell = self.spec.start
+        self.heading: int = self.spec.start_heading
+        self.ref_pos = cell_centre(self.spec, self.pos)
+        self.ref_vel = (0.0, 0.0)
+        self.ref_yaw = heading_yaw(self.heading)
+        self.localizer = Localizer(robot_pose(self.data), self.settings.fix_sigma)
+        self.joules = 0.0
+        self.diverged: str | None = None
+        self.cell_energy: dict[Cell, float] = {}
+        self.cell_slip: dict[Cell, list[float]] = {}   # cell -> [slip sum, speed sum]
+        self._ticks = 0
+
+    @property
+    def moving(self) -> bool:
+        return self.ref_vel != (0.0, 0.0)
+
+    # ---------------------------------------------------------------- actions
+    def apply(self, direction: int | None, continues: bool = False) -> StepResult:
+        """Play one tick: idle (None), turn toward ``direction``, or move along it.
+        ``continues``: the plan goes on in the same direction after this move."""
+        t0, j0 = self.data.time, self.joules
+        stat = {"slip": [0.0, 0.0], "gap": 0.0, "timeout": False}
+        turned, bumped, risk = 0.0, False, 0.0
+        start = self.pos
+        if self.diverged:
+            pass
+        elif direction is None:
+            self._hold(stat)
+        elif direction != self.heading:
+            new = rotate_toward(self.heading, direction)
+            turned = turn_amount(self.heading, new) / 2
+            if self.moving:
+                self._brake(stat)
+            if not self.diverged:
+                self._turn(heading_yaw(new), stat)
+            self.heading = new
+        else:
+            target = self._target(direction)
+            if target is None:
+                bumped = True
+                if self.moving:
+                    self._brake(stat)
+                if not self.diverged:
+                    self._hold(stat)
+            else:
+                self._move(target, direction, continues, stat)
+        x, y, yaw = robot_pose(self.data)
+        cell = self._cell_at(x, y)
+        moved = cell != start
+        if moved:
+            self.pos = cell
+            r, c = cell
+            risk = self._risk[r][c]
+        if not bumped and turned == 0.0 and direction is not None and direction == self.heading and not moved:
+            bumped = True          # a move that did not get there (timeout on ice)
+        if self._cell_at(*self.ref_pos) != self.pos:
+            # The robot is not where its reference went (it slid, or timed out short):
+            # re-anchor the reference at rest where the robot believes it is.
+            est = self.localizer.pose
+            self.ref_pos, self.ref_vel = (est[0], est[1]), (0.0, 0.0)
+        slip_sum, slip_norm = stat["slip"]
+        physics = {"time_s": round(self.data.time - t0, 4), "joules": round(self.joules - j0, 5),
+                   "slip": round(float(slip_sum / slip_norm), 4) if slip_norm > 1e-9 else 0.0,
+                   "est_gap": round(stat["gap"], 4), "pose": [round(x, 4), round(y, 4), round(yaw, 4)],
+                   "timeout": stat["timeout"], "diverged": self.diverged}
+        energy = (self.joules - j0) / self.joules_per_unit
+        return StepResult(self.pos, self.heading, moved, turned, energy, bumped, risk, physics)
+
+    def _target(self, direction: int) -> Cell | None:
+        """The cell a move along ``direction`` enters, or None if the move is refused."""
+        dr, dc = DELTAS[direction]
+        r, c = self.pos[0] + dr, self.pos[1] + dc
+        h, w = self.spec.shape
+        if not (0 <= r < h and 0 <= c < w) or not self.passable[r][c]:
+            return None
+        corners = corner_cells(self.pos, direction) if direction % 2 else None
+        if corners is not None and not all(self.passable[a][b] for a, b in corners):
+            return None
+        return (r, c)
+
+    def _cell_at(self, x: float, y: float) -> Cell:
+        s = self.spec.cell_size
+        h, w = self.spec.shape
+        r = min(max(int(h - y / s), 0), h - 1)
+        c = min(max(int(x / s), 0), w - 1)
+        return (r, c)
+
+    def _move(self, target: Cell, direction: int, continues: bool, stat: dict) -> None:
+        goal = cell_centre(self.spec, target)
+        lim = self.settings.limits
+        v1 = pass_velocity(self.ref_pos, goal, lim.pass_speed) if continues else (0.0, 0.0)
+        traj = segment(self.ref_pos, self.ref_vel, goal, v1, lim)
+        yaw = heading_yaw(direction)
+        ux, uy = math.cos(yaw), math.sin(yaw)
+
+        def ref(tau: float):
+            p, v, _ = traj.at_time(tau)
+            return p[0], p[1], yaw, v[0] * ux + v[1] * uy, 0.0
+
+        self._track(ref, traj.duration, None if continues else goal, None, stat)
+        self.ref_pos, self.ref_vel, self.ref_yaw = goal, v1, yaw
+
+    def _brake(self, stat: dict) -> None:
+        """Stop a moving reference back at the cell centre it last passed."""
+        traj = segment(self.ref_pos, self.ref_vel, self.ref_pos, (0.0, 0.0), self.settings.limits)
+        yaw = self.ref_yaw
+        ux, uy = math.cos(yaw), math.sin(yaw)
+
+        def ref(tau: float):
+            p, v, _ = traj.at_time(tau)
+            return p[0], p[1], yaw, v[0] * ux + v[1] * uy, 0.0
+
+        self._track(ref, traj.duration, self.ref_pos, None, stat)
+        self.ref_vel = (0.0, 0.0)
+
+    def _turn(self, yaw1: float, stat: dict) -> None:
+        yaw0 = self.ref_yaw
+        yaw1 = yaw0 + _wrap(yaw1 - yaw0)
+        traj = rotation(yaw0, yaw1, self.settings.limits)
+        x0, y0 = self.ref_pos
+
+        def ref(tau: float):
+            p, v, _ = traj.at_time(tau)
+            return x0, y0, p[0], 0.0, v[0]
+
+        self._track(ref, traj.duration, None, yaw1, stat)
+        self.ref_yaw = _wrap(yaw1)
+
+    def _hold(self, stat: dict) -> None:
+        x0, y0 = self.ref_pos
+        yaw = self.ref_yaw
+
+        def ref(tau: float):
+            return x0, y0, yaw, 0.0, 0.0
+
+        self._track(ref, self.settings.idle_s, None, None, stat, wait=False)
+
+    # -------------------------------------------------------------- the loop
+    def _track(self, ref, duration: float, stop_at, yaw_at, stat: dict, wait: bool = True) -> None:
+        """Follow ``ref(tau) -> (x, y, yaw, v, w)`` for ``duration`` of reference time.
+
+        The reference time advances by ``dt`` per control tick, scaled down while
+        the robot lags. With ``wait``, the action also waits (up to the timeout) for
+        the robot to reach ``stop_at`` or the yaw ``yaw_at``.
+        """
+        st = self.settings
+        m, d = self.model, self.data
+        dt, substeps, ts = self.dt, self.substeps, m.opt.timestep
+        gains = st.gains
+        loc = self.localizer
+        il, ir = self._wheel_dofs
+        force, velocity, qvel = d.actuator_force, d.actuator_velocity, d.qvel
+        warnings = self._warnings
+        floor = self.floor
+        step = mujoco.mj_step
+        half = TRACK / 2
+        tau, elapsed = 0.0, 0.0
+        limit = duration + (st.action_timeout_s if wait else 0.0)
+        slip = stat["slip"]
+        gap = stat["gap"]
+        cell_energy, cell_slip = self.cell_energy, self.cell_slip
+        spec_h, s = self.spec.shape[0], self.spec.cell_size
+        w_cols = self.spec.shape[1]
+        while True:
+            xr, yr, thr, v_ref, w_ref = ref(tau)
+            est = loc.pose
+            lag = math.hypot(xr - est[0], yr - est[1])
+            yaw_lag = abs(_wrap(thr - est[2]))
+            scale = 1.0
+            if lag > st.lag_free:
+                scale = max(0.0, 1.0 - (lag - st.lag_free) / st.lag_span)
+            if yaw_lag > st.yaw_lag_free:
+                scale = min(scale, max(0.0, 1.0 - (yaw_lag - st.yaw_lag_free) / st.yaw_lag_span))
+            v, w = tracking_command(est, (xr, yr, thr), v_ref * scale, w_ref * scale, gains)
+            d.ctrl[0], d.ctrl[1] = wheel_speeds(v, w, TRACK, RADIUS, WHEEL_LIMIT)
+            floor.update(d)
+            joules = 0.0
+            wl = wr = 0.0
+            for _ in range(substeps):
+                step(m, d)
+                joules += abs(force[0] * velocity[0]) + abs(force[1] * velocity[1])
+                wl += qvel[il]
+                wr += qvel[ir]
+                if warnings[0].number or warnings[1].number or warnings[2].number or warnings[3].number:
+                    self.diverged = _reason(d)
+                    break
+            joules = float(joules) * ts
+            self.joules += joules
+            if self.diverged:
+                stat["timeout"] = False
+                return
+            # Odometry from the wheels (mean speed over the substeps), then a fix when due.
+            wl, wr = wl / substeps, wr / substeps
+            gyro = float(qvel[5]) + self._gyro_noise()
+            loc.odometry(RADIUS * (wl + wr) / 2 * dt, gyro * dt)
+            self._ticks += 1
+            if self._ticks % self._fix_every == 0:
+                noise = self.rng.normal(0.0, st.fix_sigma, 2)
+                loc.fix((float(d.qpos[0]) + noise[0], float(d.qpos[1]) + noise[1]))
+            # Slip, estimate gap and per-cell energy at the true pose.
+            x, y = float(d.qpos[0]), float(d.qpos[1])
+            qw, qx, qy, qz = d.qpos[3:7]
+            yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+            vx, vy, wz = float(qvel[0]), float(qvel[1]), float(qvel[5])
+            fwd = vx * math.cos(yaw) + vy * math.sin(yaw)
+            rim_l, rim_r = RADIUS * float(qvel[il]), RADIUS * float(qvel[ir])
+            g_l, g_r = fwd - wz * half, fwd + wz * half
+            ds = abs(rim_l - g_l) + abs(rim_r - g_r)
+            dn = max(abs(rim_l), abs(g_l)) + max(abs(rim_r), abs(g_r))
+            if dn < SLIP_MIN_SPEED:     # at rest the ratio is noise over noise
+                ds = dn = 0.0
+            slip[0] += ds
+            slip[1] += dn
+            cell = (min(max(int(spec_h - y / s), 0), spec_h - 1), min(max(int(x / s), 0), w_cols - 1))
+            cell_energy[cell] = cell_energy.get(cell, 0.0) + joules
+            acc = cell_slip.get(cell)
+            if acc is None:
+                cell_slip[cell] = [ds, dn]
+            else:
+                acc[0] += ds
+                acc[1] += dn
+            est = loc.pose
+            g = math.hypot(est[0] - x, est[1] - y)
+            if g > gap:
+                gap = stat["gap"] = g
+            # Advance the reference; stop when it is done and the robot has arrived.
+            tau = min(tau + dt * scale, duration)
+            elapsed += dt
+            if tau >= duration:
+                arrived = True
+                if wait and stop_at is not None:
+                    # Along the heading only: a differential drive cannot close a sideways error at rest.
+                    along = (stop_at[0] - est[0]) * math.cos(thr) + (stop_at[1] - est[1]) * math.sin(thr)
+                    arrived = abs(along) < st.arrive_tol
+                if wait and yaw_at is not None:
+                    arrived = abs(_wrap(yaw_at - est[2])) < st.yaw_tol
+                if arrived:
+                    return
+            if elapsed >= limit:
+                stat["timeout"] = wait
+                return
+
+    def _gyro_noise(self) -> float:
+        if not self._gyro:
+            self._gyro = (self.rng.normal(0.0, self.settings.gyro_sigma, 256)).tolist()
+        return self._gyro.pop()
+
+    # --------------------------------------------------------------- summary
+    def cell_report(self) -> dict[str, dict[str, float]]:
+        """Per-cell energy [J] and slip ratio, keyed ``"row,col"``."""
+        out = {}
+        for cell, joules in sorted(self.cell_energy.items()):
+            ds, dn = self.cell_slip.get(cell, (0.0, 0.0))
+            out[f"{cell[0]},{cell[1]}"] = {"joules": round(joules, 5), "slip": round(ds / dn, 4) if dn > 1e-9 else 0.0}
+        return out
+
+
+def _reason(data: mujoco.MjData) -> str:
+    for w in DIVERGENCE:
+        if data.warning[w].number > 0:
+            return f"MuJoCo warning {mujoco.mjtWarning(w).name} at t={data.time:.3f} s"
+    return "MuJoCo warning"
+
+
+def plan_time(plan_dirs: list[int], heading: int | None, limits: Limits, cell_size: float) -> float:
+    """Predicted seconds to play ``plan_dirs`` from rest at ``heading``: the Ruckig
+    durations of the same turns and moves the executor would make, with no slip."""
+    total, h, moving = 0.0, heading, False
+    origin = (0.0, 0.0)
+    for i, d in enumerate(plan_dirs):
+        while h is not None and h != d:
+            if moving:
+                total += segment(origin, pass_velocity(origin, _offset(h, cell_size), limits.pass_speed), origin,
+                                 (0.0, 0.0), limits).duration
+                moving = False
+            new = rotate_toward(h, d)
+            total += rotation(0.0, turn_amount(h, new) * math.pi / 4, limits).duration
+            h = new
+        h = d
+        goal = _offset(d, cell_size)
+        cont = i + 1 < len(plan_dirs) and plan_dirs[i + 1] == d
+        v0 = pass_velocity(origin, goal, limits.pass_speed) if moving else (0.0, 0.0)
+        v1 = pass_velocity(origin, goal, limits.pass_speed) if cont else (0.0, 0.0)
+        total += segment(origin, v0, goal, v1, limits).duration
+        moving = cont
+    return total
+
+
+def _offset(direction: int, cell_size: float) -> tuple[float, float]:
+    """World displacement [m] of one move along a grid direction (north is +y)."""
+    dr, dc = DELTAS[direction]
+    return (dc * cell_size, -dr * cell_size)
+
+
+def physical_summary(records: list[dict], executor: MujocoExecutor, predicted_time: float | None,
+                     calibration) -> dict:
+    """The MuJoCo part of ``summary.json``: realized against predicted time and energy,
+    slip, the estimate gap, per-cell energy and slip, and how the episode ended."""
+    time_s = sum(r["time_s"] for r in records)
+    unit = calibration.joules_per_unit
+    joules = sum(r["joules"] for r in records)
+    predicted_j = sum(r["pred_energy"] for r in records) * unit
+    gaps = [r["est_gap"] for r in records]
+    ice = [r["slip"] for r in records if r["ice"] and r["moved"]]
+    other = [r["slip"] for r in records if not r["ice"] and r["moved"]]
+    return {"mujoco": {
+        "time_s": round(time_s, 3),
+        "predicted_time_s": None if predicted_time is None else round(predicted_time, 3),
+        "joules": round(joules, 4),
+        "predicted_joules": round(predicted_j, 4),
+        "rho_time": round(time_s / predicted_time, 4) if predicted_time else None,
+        "rho_energy": round(joules / predicted_j, 4) if predicted_j else None,
+        "est_gap_max": round(max(gaps), 4) if gaps else None,
+        "est_gap_mean": round(sum(gaps) / len(gaps), 4) if gaps else None,
+        "slip_ice_mean": round(sum(ice) / len(ice), 4) if ice else None,
+        "slip_other_mean": round(sum(other) / len(other), 4) if other else None,
+        "timeouts": sum(r["timeout"] for r in records),
+        "diverged": executor.diverged,
+        "cells": executor.cell_report(),
+        "calibration": calibration.as_dict(),
+    }}
