@@ -1,4 +1,4 @@
-"""Benchmark of the grid testbed: episode throughput, A* share, taxonomy wall time.
+"""Benchmark of the grid testbed and the MuJoCo executor: throughput against its limits.
 
 What is measured (area ``grid``):
 
@@ -24,6 +24,19 @@ What is measured (area ``grid``):
   (``embodied.taxonomy.run_all(20)`` then ``table(...)``), once, serially.
   Target: < 60 s on a 2-core machine.
 
+What is measured (area ``mujoco``, the physical robot):
+
+* ``bare_steps_per_s``: ``mujoco.mj_step(m, d, nstep)`` (MuJoCo's own C loop) on
+  the arena models of the benchmark episodes, the robot driving a gentle circle.
+* ``closed_loop_steps_per_s``: physics steps per second of whole MuJoCo
+  episodes (``run_episode(..., physics="mujoco", oracle=False)``: planner,
+  governor, Ruckig, tracking law, EKF, energy every step, slip, detectors) on
+  the same arenas, in the same run. ``closed_loop_over_bare`` is their ratio
+  (target >= 0.8).
+* ``episodes_per_s_1_worker`` / ``_2_workers`` and ``speedup_2_workers``: the
+  same episodes through a spawn pool of 1 and of 2 processes (pools warmed up
+  first; target >= 1.8).
+
 The per-repeat figures are reported as the median over repeats. The timer
 wrapper costs two ``perf_counter`` calls per wrapped call; it is included in
 the episode time (and hence, slightly, in the ratio's numerator).
@@ -31,7 +44,7 @@ the episode time (and hence, slightly, in the ratio's numerator).
 Usage (from the repository root)::
 
     PYTHONPATH=. python3 scripts/bench.py [--quick] [--json FILE] [--repeats N]
-                                          [--seeds N] [--profile N]
+                                          [--seeds N] [--profile N] [--area grid|mujoco|all]
 
 ``--quick`` runs fewer repeats and seeds and skips the 20-seed taxonomy (a
 smoke run). ``--json FILE`` also writes the figures as JSON, one object per
@@ -63,6 +76,11 @@ from embodied.planning import GridPlanner, LocalPlanner
 from embodied.scenarios import BEHAVIOUR_SCENARIOS, build, variant_for_seed
 
 EPISODE_OVER_ASTAR_TARGET = 2.0      # at most
+CLOSED_LOOP_TARGET = 0.8             # at least, of bare mj_step
+SPEEDUP_TARGET = 1.8                 # at least, with 2 workers
+#: The MuJoCo benchmark episodes: (scenario, governed), seed 0, identity variant.
+MUJOCO_JOBS = (("metric_mismatch", False), ("metric_mismatch", True), ("clean_open", False),
+               ("corridor_thrashing", True), ("flip_flop", False), ("phobia", True))
 TAXONOMY_SECONDS_TARGET = 60.0       # under, serial, 2-core machine
 TAXONOMY_SEEDS = 20
 
@@ -185,6 +203,57 @@ def profile_pass(seeds: int, top: int = 20) -> str:
     return f"{len(jobs)} episodes\n" + out.getvalue()
 
 
+def _mujoco_episode(job: tuple[str, bool]) -> float:
+    """One benchmark episode on the robot; returns its simulated seconds."""
+    name, governed = job
+    spec, cfg = build(name)
+    ep = run_episode(spec, cfg, Governor.default() if governed else None, 0, oracle=False, physics="mujoco")
+    return ep.summary["mujoco"]["time_s"]
+
+
+def _warm(_: int) -> float:
+    from embodied.executors.mujoco import calibrate
+    return calibrate().joules_per_unit
+
+
+def mujoco_pass() -> dict[str, float]:
+    """Bare ``mj_step`` on each job's arena, then the closed-loop episodes, in one pass."""
+    import mujoco
+    from embodied.executors.mujoco.model import load_model, reset_to_start
+    clock = time.perf_counter
+    bare_steps = bare_s = 0.0
+    for name in dict.fromkeys(n for n, _ in MUJOCO_JOBS):
+        m = load_model(build(name)[0])
+        d = mujoco.MjData(m)
+        reset_to_start(m, d)
+        d.ctrl[:] = (4.0, 5.0)
+        n = 10_000
+        t0 = clock()
+        mujoco.mj_step(m, d, n)
+        bare_s += clock() - t0
+        bare_steps += n
+    loop_steps = loop_s = 0.0
+    for job in MUJOCO_JOBS:
+        t0 = clock()
+        sim = _mujoco_episode(job)
+        loop_s += clock() - t0
+        loop_steps += sim / 0.002
+    bare, loop = bare_steps / bare_s, loop_steps / loop_s
+    return {"bare_steps_per_s": bare, "closed_loop_steps_per_s": loop, "closed_loop_over_bare": loop / bare}
+
+
+def mujoco_workers(workers: int, rounds: int = 2) -> float:
+    """Episodes per second of the benchmark episodes through a warmed spawn pool."""
+    import multiprocessing
+    ctx = multiprocessing.get_context("spawn")
+    jobs = list(MUJOCO_JOBS) * rounds
+    with ctx.Pool(workers) as pool:
+        pool.map(_warm, range(workers), chunksize=1)
+        t0 = time.perf_counter()
+        pool.map(_mujoco_episode, jobs, chunksize=1)
+        return len(jobs) / (time.perf_counter() - t0)
+
+
 def write_json(path: str | os.PathLike, figures: dict[str, dict[str, Any]]) -> None:
     """Write ``figures`` atomically: a temp file beside ``path``, then ``os.replace``."""
     path = Path(path)
@@ -210,14 +279,51 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=None, help="seeds per scenario and mode (default 5, quick 2)")
     ap.add_argument("--profile", type=int, default=0, metavar="N",
                     help="also cProfile N seeds of every scenario and print the top entries by tottime")
+    ap.add_argument("--area", choices=("grid", "mujoco", "all"), default="all", help="what to measure")
     args = ap.parse_args(argv)
     repeats = args.repeats or (2 if args.quick else 5)
     seeds = args.seeds or (2 if args.quick else 5)
     if repeats < 1 or seeds < 1:
         ap.error("--repeats and --seeds must be >= 1")
 
-    print(f"# python {platform.python_version()} on {platform.machine()}, {os.cpu_count()} CPUs; "
-          f"{len(BEHAVIOUR_SCENARIOS)} scenarios x {seeds} seeds x naive/governed, {repeats} repeats")
+    figures: dict[str, dict[str, Any]] = {}
+    print(f"# python {platform.python_version()} on {platform.machine()}, {os.cpu_count()} CPUs")
+    if args.area in ("grid", "all"):
+        figures["grid"] = grid_figures(args, repeats, seeds)
+    if args.area in ("mujoco", "all"):
+        figures["mujoco"] = mujoco_figures(repeats)
+    if args.json:
+        write_json(args.json, figures)
+        print(f"# wrote {args.json}")
+    return 0
+
+
+def mujoco_figures(repeats: int) -> dict[str, Any]:
+    from embodied.executors.mujoco import calibrate
+    calibrate()                                   # once per process, outside the clock
+    print(f"# mujoco: {len(MUJOCO_JOBS)} episodes per pass, {repeats} repeats")
+    mujoco_pass()                                 # warm-up
+    passes = [mujoco_pass() for _ in range(repeats)]
+    med = {k: statistics.median(p[k] for p in passes) for k in passes[0]}
+    one, two = mujoco_workers(1), mujoco_workers(2)
+    out = {"bare_steps_per_s": round(med["bare_steps_per_s"]), "closed_loop_steps_per_s": round(med["closed_loop_steps_per_s"]),
+           "closed_loop_over_bare": round(med["closed_loop_over_bare"], 3),
+           "episodes_per_s_1_worker": round(one, 3), "episodes_per_s_2_workers": round(two, 3),
+           "speedup_2_workers": round(two / one, 3)}
+    print(f"mujoco.bare_steps_per_s {out['bare_steps_per_s']}  (mj_step(m, d, nstep) on the same arenas)")
+    verdict = "ok" if out["closed_loop_over_bare"] >= CLOSED_LOOP_TARGET else "BELOW TARGET"
+    print(f"mujoco.closed_loop_steps_per_s {out['closed_loop_steps_per_s']}  ratio {out['closed_loop_over_bare']:.2f} "
+          f"(target >= {CLOSED_LOOP_TARGET}) {verdict}")
+    spread = [p["closed_loop_over_bare"] for p in passes]
+    print(f"# closed_loop_over_bare over repeats: min {min(spread):.2f} max {max(spread):.2f}")
+    verdict = "ok" if out["speedup_2_workers"] >= SPEEDUP_TARGET else "BELOW TARGET"
+    print(f"mujoco.speedup_2_workers {out['speedup_2_workers']:.2f} ({one:.2f} -> {two:.2f} episodes/s; "
+          f"target >= {SPEEDUP_TARGET}) {verdict}")
+    return out
+
+
+def grid_figures(args, repeats: int, seeds: int) -> dict[str, Any]:
+    print(f"# grid: {len(BEHAVIOUR_SCENARIOS)} scenarios x {seeds} seeds x naive/governed, {repeats} repeats")
     timers = Timers()
     passes = []
     with instrumented(timers):
@@ -262,11 +368,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.profile:
         print(f"\n# cProfile, top entries by tottime ({args.profile} seeds)")
         print(profile_pass(args.profile))
-
-    if args.json:
-        write_json(args.json, {"grid": grid})
-        print(f"# wrote {args.json}")
-    return 0
+    return grid
 
 
 if __name__ == "__main__":

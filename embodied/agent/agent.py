@@ -40,6 +40,11 @@ class Decision:
     continues: bool = False          # a move whose plan goes straight on after it (physics passes through)
 
 
+def _turn_key(heading: int, toward: int) -> str:
+    """The identification key of a turn in place on ice: clockwise or anticlockwise."""
+    return "ice_turn/cw" if (toward - heading) % 8 <= 4 else "ice_turn/ccw"
+
+
 def _cue_due(cue: dict, tick: int) -> bool:
     start, every = cue["tick"], cue.get("every")
     return tick == start or (every is not None and tick > start and (tick - start) % every == 0)
@@ -76,7 +81,9 @@ class Agent:
         self.last_move: int | None = None
         self.visits: Counter = Counter({spec.start: 1})
         self.recent: deque = deque([spec.start], maxlen=max(1, cfg.poison_trail))
-        self.surface_samples: dict[str, list[tuple[float, float]]] = {"ice": []}
+        #: (realized, nominal) energy of moves into ice and of turns on ice, for identification;
+        #: also by move direction ("ice/2") and turn sense ("ice_turn/cw"), which differ on ice.
+        self.surface_samples: dict[str, list[tuple[float, float]]] = {"ice": [], "ice_turn": []}
         self.lure_misses = 0
         self.last_module = "local"
         self._tick_cache: dict[str, object] = {}
@@ -256,8 +263,12 @@ class Agent:
                 mf_first, mf_len = mf.first_direction(), len(mf.cells) - 1
         continues = False
         if self.track_continuation and direction is not None and direction == self.heading:
-            dirs = chosen.plan.directions(2)
-            continues = len(dirs) > 1 and dirs[1] == direction
+            if cfg.policy == "plan":
+                dirs = chosen.plan.directions(2)
+                continues = len(dirs) > 1 and dirs[1] == direction
+            else:
+                # A planless policy has no next step to look at; it expects to keep its momentum.
+                continues = self.moved_last and self.last_move == direction
         return Decision(direction=direction, ctx=ctx, replanned=replanned,
                         predicted_energy=self._predict_energy(direction, continues), target=target, continues=continues,
                         memory_free_first=mf_first, memory_free_len=mf_len,
@@ -284,12 +295,17 @@ class Agent:
         if direction is None:
             return e.idle
         if self.heading is not None and direction != self.heading:
-            return e.turn_energy(min(turn_amount(self.heading, direction), 2) / 2)
+            energy = e.turn_energy(min(turn_amount(self.heading, direction), 2) / 2)
+            if self.pos in self.beliefs.ice_cells:
+                scale = self.beliefs.energy_scale
+                energy *= scale.get(_turn_key(self.heading, direction), scale["ice_turn"])
+            return energy
         dr, dc = DELTAS[direction]
         cell = (self.pos[0] + dr, self.pos[1] + dc)
         energy = e.move_energy(self.beliefs.energy.item(cell), step_length(direction), not self.moved_last, not continues)
         if cell in self.beliefs.ice_cells:
-            energy *= self.beliefs.energy_scale["ice"]
+            scale = self.beliefs.energy_scale
+            energy *= scale.get(f"ice/{direction}", scale["ice"])
         return energy
 
     # ------------------------------------------------------------ after a step
@@ -297,11 +313,14 @@ class Agent:
                    energy_used: float) -> None:
         """Update the agent's own state from what the executor did."""
         b = self.beliefs
+        d = decision.direction
+        if not moved and d is not None and heading != self.heading and self.pos in b.ice_cells:
+            nominal = self.energy.turn_energy(min(turn_amount(self.heading, heading), 2) / 2)
+            self._sample("ice_turn", _turn_key(self.heading, heading), energy_used, nominal)
         if moved:
-            d = decision.direction
             if pos in b.ice_cells:
                 nominal = self.energy.move_energy(1.0, step_length(d), not self.moved_last, not decision.continues)
-                self.surface_samples["ice"].append((energy_used, nominal))
+                self._sample("ice", f"ice/{d}", energy_used, nominal)
             if self.incumbent is not None and len(self.incumbent.cells) > 1 and self.incumbent.cells[1] == pos:
                 self.incumbent = Plan(self.incumbent.cells[1:], 0.0)
             else:
@@ -320,6 +339,11 @@ class Agent:
             self._lay_trail()
         if self.governor is not None:
             self.governor.after(self, decision.ctx)
+
+    def _sample(self, cls: str, key: str, realized: float, nominal: float) -> None:
+        """Record an action on ice for identification: by class, and by direction or turn sense."""
+        self.surface_samples[cls].append((realized, nominal))
+        self.surface_samples.setdefault(key, []).append((realized, nominal))
 
     def _lay_trail(self) -> None:
         """Aversive memory on the cells walked just before the bad meal."""

@@ -52,7 +52,7 @@ class Beliefs:
         self.agent_jitter = any(p["type"] == "jitter" for p in spec.perturbations)
         self.recency = np.zeros(shape)
         self.last_seen = [[-10] * shape[1] for _ in range(shape[0])]
-        self.energy_scale = {"ice": 1.0}          # online identification (governor)
+        self.energy_scale = {"ice": 1.0, "ice_turn": 1.0}   # online identification (governor)
         self.mirage_scale = 1.0                    # online calibration of the lure (governor)
         self.uncertainty_scale = 1.0               # online calibration of fog cost (governor)
         self.uncertainty_credit = 0.0              # information-gain bonus (governor)

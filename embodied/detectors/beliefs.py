@@ -53,33 +53,44 @@ class BeliefIncoherence(Detector):
 
 @dataclasses.dataclass
 class MetricMismatch(Detector):
-    """Realized / predicted energy per move at least ``1 + epsilon`` for ``persist`` moves in a row."""
+    """Realized / predicted energy at least ``1 + epsilon`` over the last ``span`` actions
+    (moves and turns; idle ticks neither count nor break the run), for ``persist``
+    actions in a row."""
 
     name = "metric_mismatch"
     window: int = 1
     epsilon: float = 0.15
-    persist: int = 3
+    span: int = 4
+    #: Ten actions: on the robot the governed agent's worst run while it identifies the
+    #: band is 7 windows, the naive agent's shortest 16 (14 on the grid), over 5 seeds.
+    persist: int = 10
 
     def reset(self) -> None:
         super().reset()
+        self._recent = []
         self._run = []
 
     def min_records(self) -> int:
         return 1
 
     def check(self, rec):
-        if not rec["moved"] or rec["pred_energy"] <= 0:
-            return None if not self._run else self._verdict()
-        rho = rec["energy"] / rec["pred_energy"]
-        if rho >= 1 + self.epsilon:
-            self._run.append(rho)
-        else:
-            self._run = []
+        if not (rec["moved"] or rec["turned"]) or rec["pred_energy"] <= 0:
+            return self._verdict()
+        recent = self._recent
+        recent.append((rec["energy"], rec["pred_energy"]))
+        if len(recent) > self.span:
+            recent.pop(0)
+        if len(recent) == self.span:
+            rho = sum(e for e, _ in recent) / sum(p for _, p in recent)
+            if rho >= 1 + self.epsilon:
+                self._run.append(rho)
+            else:
+                self._run = []
         return self._verdict()
 
     def _verdict(self):
         if len(self._run) >= self.persist:
-            return {"rho_energy": round(sum(self._run) / len(self._run), 3), "moves": len(self._run)}
+            return {"rho_energy": round(sum(self._run) / len(self._run), 3), "actions": len(self._run)}
         return None
 
 

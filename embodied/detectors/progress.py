@@ -77,7 +77,9 @@ class FutileSearch(Detector):
     min_turns_per_cell: float = 0.4
     min_retreat_share: float = 0.3
     min_swings: int = 2
-    min_energy_gap: float = 8.0
+    #: Between the largest gap of a decisive detour (8.2: phobia on the physical robot, whose
+    #: starts and turns cost more than the plan's cells) and the smallest futile one (28.8).
+    min_energy_gap: float = 12.0
 
     def features(self):
         return {"swing": _swing, "spent": lambda rs: 1.0 + rs[-1]["energy"]}

@@ -13,25 +13,37 @@ from .base import Context, Lever
 
 @dataclasses.dataclass
 class RegionIdentification(Lever):
-    """Estimate the energy scale of a surface class from realized / predicted steps on it.
+    """Estimate the energy scale of a surface class from realized / predicted actions on it.
 
-    Once ``min_samples`` moves on ice are seen, the belief energy of every ice cell
-    is multiplied by the measured ratio (region tagging), so predictions match.
+    Moves into ice and turns on ice are identified separately (on the physical
+    robot a turn on ice slips far more than a glide across it), and also by move
+    direction and turn sense, whose costs differ on ice (the robot slides toward
+    what is ahead of it); a prediction uses the finest scale measured so far. The
+    scale is a ratio of exponentially weighted sums (``forget``), so it follows a
+    band whose first, partly-on-the-edge samples are not typical. Once
+    ``min_samples`` of a class are seen, its predictions are multiplied by the
+    measured ratio, and the belief energy of every ice cell by the move scale
+    (region tagging), so the planner routes by it too.
     """
 
     name = "region_identification"
     min_samples: int = 1
+    #: Weight of an older sample relative to the next newer one (1.0: plain ratio of sums).
+    forget: float = 0.5
 
     def beliefs(self, agent, ctx: Context) -> None:
-        samples = agent.surface_samples.get("ice", [])
-        if len(samples) >= self.min_samples:
-            realized = sum(s[0] for s in samples)
-            predicted_nominal = sum(s[1] for s in samples)
+        for key, samples in agent.surface_samples.items():
+            if len(samples) < self.min_samples:
+                continue
+            realized = predicted_nominal = 0.0
+            for r, p in samples:
+                realized = realized * self.forget + r
+                predicted_nominal = predicted_nominal * self.forget + p
             if predicted_nominal > 0:
                 scale = realized / predicted_nominal
-                if abs(scale - agent.beliefs.energy_scale["ice"]) > 1e-6:
-                    ctx.note(self, f"ice energy scale identified: {scale:.3f} from {len(samples)} moves")
-                agent.beliefs.energy_scale["ice"] = scale
+                if abs(scale - agent.beliefs.energy_scale.get(key, 1.0)) > 1e-6:
+                    ctx.note(self, f"{key} energy scale identified: {scale:.3f} from {len(samples)} actions")
+                agent.beliefs.energy_scale[key] = scale
 
 
 @dataclasses.dataclass

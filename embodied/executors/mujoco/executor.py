@@ -17,11 +17,14 @@ An action is one of
   the motor controller; the robot holds for ``idle_s``.
 
 Between ticks the robot follows its reference at ``control_hz`` (Kanayama law on
-the EKF estimate, MuJoCo substeps in between). The reference is time-scaled: it
-slows down while the robot lags more than ``lag_free`` behind it (wheel spin on
-ice), so a slipping robot takes longer instead of being dragged off its path. An
-action that has not finished ``action_timeout_s`` after its reference ends is
-cut off (recorded as ``timeout``).
+the EKF estimate, MuJoCo substeps in between). By default the tracker is the
+plain one: the reference runs on in time whatever the robot does, so on ice the
+law commands ever faster wheels to catch up and they spin (this is where a
+robot that does not know the ice wastes its energy). With ``time_scaling`` the
+reference slows down while the robot lags more than ``lag_free`` behind it (a
+traction-aware tracker: on ice it takes longer but spins far less). An action
+that has not finished ``action_timeout_s`` after its reference ends is cut off
+(recorded as ``timeout``).
 
 Energy is integrated every physics step from |actuator force x velocity| and
 reported in nominal-move units (``EnergyModel`` calibrated on nominal friction,
@@ -67,6 +70,7 @@ class PhysicsSettings:
     action_timeout_s: float = 8.0   # longest wait after a reference ends [s]
     arrive_tol: float = 0.05        # a stop has arrived within this distance [m]
     yaw_tol: float = 0.08           # a turn has arrived within this yaw error [rad]
+    time_scaling: bool = False      # slow the reference while the robot lags (traction-aware)
     lag_free: float = 0.06          # lag behind the reference before it slows [m]
     lag_span: float = 0.12          # further lag at which the reference stops [m]
     yaw_lag_free: float = 0.15      # the same for the yaw [rad]
@@ -268,6 +272,7 @@ class MujocoExecutor:
         force, velocity, qvel = d.actuator_force, d.actuator_velocity, d.qvel
         warnings = self._warnings
         floor = self.floor
+        scaling = st.time_scaling
         step = mujoco.mj_step
         half = TRACK / 2
         tau, elapsed = 0.0, 0.0
@@ -280,13 +285,14 @@ class MujocoExecutor:
         while True:
             xr, yr, thr, v_ref, w_ref = ref(tau)
             est = loc.pose
-            lag = math.hypot(xr - est[0], yr - est[1])
-            yaw_lag = abs(_wrap(thr - est[2]))
             scale = 1.0
-            if lag > st.lag_free:
-                scale = max(0.0, 1.0 - (lag - st.lag_free) / st.lag_span)
-            if yaw_lag > st.yaw_lag_free:
-                scale = min(scale, max(0.0, 1.0 - (yaw_lag - st.yaw_lag_free) / st.yaw_lag_span))
+            if scaling:
+                lag = math.hypot(xr - est[0], yr - est[1])
+                if lag > st.lag_free:
+                    scale = max(0.0, 1.0 - (lag - st.lag_free) / st.lag_span)
+                yaw_lag = abs(_wrap(thr - est[2]))
+                if yaw_lag > st.yaw_lag_free:
+                    scale = min(scale, max(0.0, 1.0 - (yaw_lag - st.yaw_lag_free) / st.yaw_lag_span))
             v, w = tracking_command(est, (xr, yr, thr), v_ref * scale, w_ref * scale, gains)
             d.ctrl[0], d.ctrl[1] = wheel_speeds(v, w, TRACK, RADIUS, WHEEL_LIMIT)
             floor.update(d)
@@ -419,7 +425,18 @@ def physical_summary(records: list[dict], executor: MujocoExecutor, predicted_ti
     gaps = [r["est_gap"] for r in records]
     ice = [r["slip"] for r in records if r["ice"] and r["moved"]]
     other = [r["slip"] for r in records if not r["ice"] and r["moved"]]
+    # Ice actions after the band has been measured (a move into ice and a turn on it seen):
+    # identification should bring their realized / predicted energy back to 1.
+    later, seen = [], set()
+    for r in records:
+        if not r["ice"] or not (r["moved"] or r["turned"]):
+            continue
+        if {"move", "turn"} <= seen:
+            later.append(r)
+        seen.add("move" if r["moved"] else "turn")
+    later_pred = sum(r["pred_energy"] for r in later)
     return {"mujoco": {
+        "rho_energy_ice_later": round(sum(r["energy"] for r in later) / later_pred, 4) if later_pred else None,
         "time_s": round(time_s, 3),
         "predicted_time_s": None if predicted_time is None else round(predicted_time, 3),
         "joules": round(joules, 4),
