@@ -93,7 +93,8 @@ def oracle_config(cfg: AgentConfig) -> AgentConfig:
 
 def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Governor | None = None,
                 seed: int = 0, oracle: dict[str, Any] | bool = True,
-                energy: EnergyModel | None = None, physics: str = "grid", settings=None) -> Episode:
+                energy: EnergyModel | None = None, physics: str = "grid", settings=None,
+                scales: dict[str, float] | None = None) -> Episode:
     """Run one episode.
 
     Args:
@@ -106,6 +107,8 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         energy: energy model (grid defaults, or the calibrated one under MuJoCo).
         physics: "grid" (kinematic) or "mujoco" (the physical robot).
         settings: ``PhysicsSettings`` for MuJoCo (defaults if None).
+        scales: energy scales identified in an earlier episode in the same arena
+            (``summary["identified_scales"]``); the agent starts with them.
     """
     if physics not in PHYSICS:
         raise ValueError(f"physics: expected one of {', '.join(PHYSICS)}, got {physics!r}")
@@ -124,6 +127,10 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         executor = GridExecutor(spec, energy)
     agent = Agent(spec, cfg, governor, rng, energy)
     agent.track_continuation = physics == "mujoco"
+    if scales:
+        agent.prior_scales = dict(scales)
+        agent.beliefs.energy_scale.update(scales)
+        agent.beliefs.touch()
     dist = distance_map(spec, cfg.connectivity)
     bank = DetectorBank()
     records: list[dict[str, Any]] = []
@@ -142,7 +149,7 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         oracle = None
     new_cells, _ = agent.beliefs.observe(agent.pos, 0)
     reached = agent.pos in agent.goals
-    predicted_ticks = predicted_time = None
+    predicted_ticks = predicted_time = planned = None
     dist_rows = dist.tolist()
     for t in range(cfg.max_ticks):
         if reached:
@@ -153,6 +160,7 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
             if calibration is not None:
                 predicted_time = plan_time(decision.ctx.proposal.plan.directions(), agent.heading, settings.limits,
                                            spec.cell_size)
+                planned = [list(c) for c in decision.ctx.proposal.plan.cells]
         result = executor.apply(decision.direction, decision.continues)
         agent.after_step(decision, result.pos, result.heading, result.moved, result.energy)
         new_cells, entered = agent.beliefs.observe(agent.pos, t + 1)
@@ -172,8 +180,10 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
     calls = agent.planner.calls + sum(p.calls for p in agent._lure_planners.values())
     summary = summarize(records, reached, bank.report(), oracle, predicted_ticks, calls, spec.cell_size)
     summary["physics"] = physics
+    summary["identified_scales"] = {k: round(v, 5) for k, v in sorted(agent.identified_scales().items())}
     if calibration is not None:
         summary.update(physical_summary(records, executor, predicted_time, calibration))
+        summary["mujoco"]["planned_cells"] = planned
     return Episode(records, summary)
 
 

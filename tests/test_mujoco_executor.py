@@ -42,16 +42,31 @@ def test_control_arena_matches_the_prediction(control):
     assert not any(v["fired"] for v in s["detectors"].values())
 
 
-def test_ice_band_costs_more_time_and_slips(mismatch, control):
+def test_ice_band_costs_more_than_predicted_and_slips(mismatch, control):
     mj, mc = mismatch.summary["mujoco"], control.summary["mujoco"]
     assert mismatch.summary["reached_goal"]
     assert mj["rho_time"] >= 1.05, mj["rho_time"]
+    assert mj["rho_energy"] >= 1.15, mj["rho_energy"]
+    assert mismatch.summary["detectors"]["metric_mismatch"]["fired"]
     assert mj["slip_ice_mean"] > 5 * mj["slip_other_mean"]
     # Odometry lies on ice: the estimate drifts further from the truth than on normal tiles.
     assert mj["est_gap_max"] > mc["est_gap_max"]
-    # Turns and starts on the ice cost more than predicted.
+    # Turns on the ice cost more than predicted.
     ice_turns = [r for r in mismatch.records if r["ice"] and r["action"] == "turn"]
     assert ice_turns and all(r["energy"] > 1.15 * r["pred_energy"] for r in ice_turns)
+
+
+def test_identified_scales_carry_to_the_next_episode(mismatch):
+    spec, cfg = build("metric_mismatch")
+    first = run_episode(spec, cfg, Governor.default(), 0, physics="mujoco", oracle=False).summary
+    scales = first["identified_scales"]
+    assert scales["ice"] > 1.2 and scales["ice_turn"] > 1.2, scales
+    nxt = run_episode(spec, cfg, Governor.default(), 1, physics="mujoco", oracle=False, scales=scales).summary
+    assert not nxt["detectors"]["metric_mismatch"]["fired"]
+    # The same arena and seed without the scales: the mismatch is back, several times larger.
+    again = run_episode(spec, cfg, None, 1, physics="mujoco", oracle=False).summary
+    assert again["mujoco"]["rho_energy"] >= 1.15
+    assert abs(nxt["mujoco"]["rho_energy"] - 1.0) < 0.25 * (again["mujoco"]["rho_energy"] - 1.0), nxt["mujoco"]
 
 
 def test_ekf_tracks_truth_on_normal_tiles(control):
@@ -80,8 +95,10 @@ def test_calibrated_model_and_predicted_time():
     c = calibrate()
     e = c.energy
     assert e.move == 1.0 and c.joules_per_unit > 0
-    # Starting, stopping and turning cost something, idling almost nothing.
+    # Starting, stopping and turning cost something, idling almost nothing; the fit is close.
     assert e.start > 0 and e.stop > 0 and e.turn > 0 and e.idle < 0.05
+    assert c.residual < 0.15
+    assert c.measured["rest_pass"] > c.measured["pass_pass"]
     # Predicted time: straight runs pass through, corners stop and turn.
     lim = Limits()
     straight = plan_time([EAST] * 4, EAST, lim, 0.5)

@@ -84,6 +84,8 @@ class Agent:
         #: (realized, nominal) energy of moves into ice and of turns on ice, for identification;
         #: also by move direction ("ice/2") and turn sense ("ice_turn/cw"), which differ on ice.
         self.surface_samples: dict[str, list[tuple[float, float]]] = {"ice": [], "ice_turn": []}
+        #: Scales identified in an earlier episode in the same arena (a prior for identification).
+        self.prior_scales: dict[str, float] = {}
         self.lure_misses = 0
         self.last_module = "local"
         self._tick_cache: dict[str, object] = {}
@@ -339,6 +341,16 @@ class Agent:
             self._lay_trail()
         if self.governor is not None:
             self.governor.after(self, decision.ctx)
+
+    def identified_scales(self) -> dict[str, float]:
+        """Realized / nominal energy per surface key over this episode's samples (plain ratio of
+        sums, the best estimate to carry to the next episode), on top of any prior."""
+        out = dict(self.prior_scales)
+        for key, samples in self.surface_samples.items():
+            nominal = sum(p for _, p in samples)
+            if nominal > 0:
+                out[key] = sum(r for r, _ in samples) / nominal
+        return out
 
     def _sample(self, cls: str, key: str, realized: float, nominal: float) -> None:
         """Record an action on ice for identification: by class, and by direction or turn sense."""

@@ -30,12 +30,19 @@ class RegionIdentification(Lever):
     min_samples: int = 1
     #: Weight of an older sample relative to the next newer one (1.0: plain ratio of sums).
     forget: float = 0.5
+    #: How many samples a scale carried from an earlier episode (``run_episode(scales=...)``) is worth.
+    prior_weight: float = 8.0
 
     def beliefs(self, agent, ctx: Context) -> None:
+        prior = agent.prior_scales
         for key, samples in agent.surface_samples.items():
             if len(samples) < self.min_samples:
                 continue
             realized = predicted_nominal = 0.0
+            if key in prior:
+                # What an earlier episode in this arena identified counts as ``prior_weight`` samples.
+                p0 = self.prior_weight * sum(p for _, p in samples) / len(samples)
+                realized, predicted_nominal = prior[key] * p0, p0
             for r, p in samples:
                 realized = realized * self.forget + r
                 predicted_nominal = predicted_nominal * self.forget + p

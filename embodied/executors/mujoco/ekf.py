@@ -13,7 +13,10 @@ gyro (wheel-only yaw scrubs about 9% of every turn in place, which would walk th
 robot off its rows). Wheel distance assumes the rim speed is the ground speed; on
 ice the wheels spin, so the odometry overstates the motion and the estimate
 drifts from the truth until the next fix pulls it back. The process noise grows with the distance and
-angle travelled (``k_dist``, ``k_turn``).
+angle travelled (``k_dist`` for position; ``k_turn`` and ``k_yaw_dist`` for the
+gyro's yaw, kept small: with a yaw that drifts as freely as the position, each
+fix on ice "explains" the wheel spin as a heading error, the yaw estimate walks
+off by 0.2 to 0.4 rad, and the robot jams against the rocks at the band's exit).
 """
 from __future__ import annotations
 
@@ -39,12 +42,12 @@ class Localizer:
     """Odometry plus position fixes; ``pose`` is the estimate the controller acts on."""
 
     def __init__(self, pose: tuple[float, float, float], fix_sigma: float = 0.02,
-                 k_dist: float = 0.01, k_turn: float = 0.01) -> None:
+                 k_dist: float = 0.01, k_turn: float = 0.001, k_yaw_dist: float = 0.0001) -> None:
         self.ekf = OdometryEKF(dim_x=3, dim_z=2)
         self.ekf.x = np.array([[pose[0]], [pose[1]], [pose[2]]])
         self.ekf.P = np.diag([1e-4, 1e-4, 1e-4])
         self.ekf.R = np.eye(2) * fix_sigma ** 2
-        self.k_dist, self.k_turn = k_dist, k_turn
+        self.k_dist, self.k_turn, self.k_yaw_dist = k_dist, k_turn, k_yaw_dist
         self._rel = [0.0, 0.0, 0.0]       # odometry since the last fix, robot frame of that fix
         self._travel = [0.0, 0.0]         # |distance| [m] and |angle| [rad] since the last fix
         self._base = pose
@@ -72,7 +75,7 @@ class Localizer:
         ekf.F = np.array([[1.0, 0.0, -s * dx - c * dy], [0.0, 1.0, c * dx - s * dy], [0.0, 0.0, 1.0]])
         dist, turn = self._travel
         q_lin = self.k_dist * dist + 1e-8
-        ekf.Q = np.diag([q_lin, q_lin, self.k_turn * turn + 0.1 * self.k_dist * dist + 1e-8])
+        ekf.Q = np.diag([q_lin, q_lin, self.k_turn * turn + self.k_yaw_dist * dist + 1e-8])
         ekf.predict(u=(dx, dy, dth))
         ekf.update(np.array([[z[0]], [z[1]]]), _jacobian, _measure)
         x = ekf.x

@@ -54,6 +54,8 @@ from .trajectory import Limits, pass_velocity, rotation, segment
 
 Cell = tuple[int, int]
 
+#: The realized path is sampled every this many control ticks (10 Hz at 50 Hz control).
+PATH_EVERY = 5
 #: Below this summed wheel/ground speed [m/s] a control tick adds nothing to the slip ratio.
 SLIP_MIN_SPEED = 0.02
 
@@ -129,6 +131,7 @@ class MujocoExecutor:
         self.cell_energy: dict[Cell, float] = {}
         self.cell_slip: dict[Cell, list[float]] = {}   # cell -> [slip sum, speed sum]
         self._ticks = 0
+        self._path: list[list[float]] = []             # true (x, y) every PATH_EVERY control ticks
 
     @property
     def moving(self) -> bool:
@@ -139,7 +142,7 @@ class MujocoExecutor:
         """Play one tick: idle (None), turn toward ``direction``, or move along it.
         ``continues``: the plan goes on in the same direction after this move."""
         t0, j0 = self.data.time, self.joules
-        stat = {"slip": [0.0, 0.0], "gap": 0.0, "timeout": False}
+        stat = {"slip": [0.0, 0.0], "gap": 0.0, "yaw_gap": 0.0, "timeout": False}
         turned, bumped, risk = 0.0, False, 0.0
         start = self.pos
         if self.diverged:
@@ -179,9 +182,11 @@ class MujocoExecutor:
             est = self.localizer.pose
             self.ref_pos, self.ref_vel = (est[0], est[1]), (0.0, 0.0)
         slip_sum, slip_norm = stat["slip"]
-        physics = {"time_s": round(self.data.time - t0, 4), "joules": round(self.joules - j0, 5),
+        path, self._path = self._path, []
+        physics = {"time_s": round(self.data.time - t0, 4), "joules": round(self.joules - j0, 5), "path": path,
                    "slip": round(float(slip_sum / slip_norm), 4) if slip_norm > 1e-9 else 0.0,
-                   "est_gap": round(stat["gap"], 4), "pose": [round(x, 4), round(y, 4), round(yaw, 4)],
+                   "est_gap": round(stat["gap"], 4), "est_yaw_gap": round(stat["yaw_gap"], 4),
+                   "pose": [round(x, 4), round(y, 4), round(yaw, 4)],
                    "timeout": stat["timeout"], "diverged": self.diverged}
         energy = (self.joules - j0) / self.joules_per_unit
         return StepResult(self.pos, self.heading, moved, turned, energy, bumped, risk, physics)
@@ -341,10 +346,15 @@ class MujocoExecutor:
             else:
                 acc[0] += ds
                 acc[1] += dn
+            if self._ticks % PATH_EVERY == 0:
+                self._path.append([round(x, 3), round(y, 3)])
             est = loc.pose
             g = math.hypot(est[0] - x, est[1] - y)
             if g > gap:
                 gap = stat["gap"] = g
+            g = abs(_wrap(est[2] - yaw))
+            if g > stat["yaw_gap"]:
+                stat["yaw_gap"] = g
             # Advance the reference; stop when it is done and the robot has arrived.
             tau = min(tau + dt * scale, duration)
             elapsed += dt
@@ -445,6 +455,7 @@ def physical_summary(records: list[dict], executor: MujocoExecutor, predicted_ti
         "rho_energy": round(joules / predicted_j, 4) if predicted_j else None,
         "est_gap_max": round(max(gaps), 4) if gaps else None,
         "est_gap_mean": round(sum(gaps) / len(gaps), 4) if gaps else None,
+        "est_yaw_gap_max": round(max(r["est_yaw_gap"] for r in records), 4) if records else None,
         "slip_ice_mean": round(sum(ice) / len(ice), 4) if ice else None,
         "slip_other_mean": round(sum(other) / len(other), 4) if other else None,
         "timeouts": sum(r["timeout"] for r in records),
