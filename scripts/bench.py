@@ -79,6 +79,8 @@ EPISODE_OVER_ASTAR_TARGET = 2.0      # at most
 CLOSED_LOOP_TARGET = 0.8             # at least, of bare mj_step
 SPEEDUP_TARGET = 1.8                 # at least, with 2 workers
 #: The MuJoCo benchmark episodes: (scenario, governed), seed 0, identity variant.
+#: The arena models' physics step [s] (``mjcf.arena_xml``).
+TIMESTEP = 0.002
 MUJOCO_JOBS = (("metric_mismatch", False), ("metric_mismatch", True), ("clean_open", False),
                ("corridor_thrashing", True), ("flip_flop", False), ("phobia", True))
 TAXONOMY_SECONDS_TARGET = 60.0       # under, serial, 2-core machine
@@ -204,16 +206,22 @@ def profile_pass(seeds: int, top: int = 20) -> str:
 
 
 def _mujoco_episode(job: tuple[str, bool]) -> float:
-    """One benchmark episode on the robot; returns its simulated seconds."""
+    """One benchmark episode on the robot; returns the physics steps it simulated."""
     name, governed = job
     spec, cfg = build(name)
     ep = run_episode(spec, cfg, Governor.default() if governed else None, 0, oracle=False, physics="mujoco")
-    return ep.summary["mujoco"]["time_s"]
+    mj = ep.summary["mujoco"]
+    if mj["diverged"]:
+        raise RuntimeError(f"benchmark episode {job} diverged: {mj['diverged']}")
+    return mj["time_s"] / TIMESTEP
 
 
-def _warm(_: int) -> float:
+def _warm(barrier) -> None:
+    """Pool initializer: imports and the calibration happen before the clock starts; every
+    worker waits at the barrier with the parent, so none is still warming up when it does."""
     from embodied.executors.mujoco import calibrate
-    return calibrate().joules_per_unit
+    calibrate()
+    barrier.wait()
 
 
 def mujoco_pass() -> dict[str, float]:
@@ -235,9 +243,8 @@ def mujoco_pass() -> dict[str, float]:
     loop_steps = loop_s = 0.0
     for job in MUJOCO_JOBS:
         t0 = clock()
-        sim = _mujoco_episode(job)
+        loop_steps += _mujoco_episode(job)
         loop_s += clock() - t0
-        loop_steps += sim / 0.002
     bare, loop = bare_steps / bare_s, loop_steps / loop_s
     return {"bare_steps_per_s": bare, "closed_loop_steps_per_s": loop, "closed_loop_over_bare": loop / bare}
 
@@ -247,8 +254,9 @@ def mujoco_workers(workers: int, rounds: int = 2) -> float:
     import multiprocessing
     ctx = multiprocessing.get_context("spawn")
     jobs = list(MUJOCO_JOBS) * rounds
-    with ctx.Pool(workers) as pool:
-        pool.map(_warm, range(workers), chunksize=1)
+    barrier = ctx.Barrier(workers + 1)
+    with ctx.Pool(workers, initializer=_warm, initargs=(barrier,)) as pool:
+        barrier.wait()
         t0 = time.perf_counter()
         pool.map(_mujoco_episode, jobs, chunksize=1)
         return len(jobs) / (time.perf_counter() - t0)

@@ -136,5 +136,16 @@ def test_divergence_ends_the_episode_with_a_reason():
     ex.model.opt.gravity[:] = (0, 0, -1e6)
     r = ex.apply(EAST, False)
     assert r.physics["diverged"] and "MuJoCo warning" in r.physics["diverged"]
+    # MuJoCo reset the state; the result keeps the last good pose, not the reset one.
+    assert not r.moved and r.pos == (1, 0) and r.physics["time_s"] >= 0
+    assert all(math.isfinite(v) for v in r.physics["pose"])
     again = ex.apply(EAST, False)        # a diverged executor does nothing more
-    assert not again.moved and again.physics["time_s"] == 0
+    assert not again.moved and again.physics["time_s"] == 0 and again.pos == (1, 0)
+
+
+def test_idle_after_a_pass_through_move_brings_the_robot_to_rest():
+    ex = MujocoExecutor(arena("free"), calibrate().energy)
+    ex.apply(EAST, True)
+    assert ex.moving
+    r = ex.apply(None)
+    assert not ex.moving and not r.moved and r.pos == (1, 1)

@@ -54,8 +54,8 @@ class BeliefIncoherence(Detector):
 @dataclasses.dataclass
 class MetricMismatch(Detector):
     """Realized / predicted energy at least ``1 + epsilon`` over the last ``span`` actions
-    (moves and turns; idle ticks neither count nor break the run), for ``persist``
-    actions in a row."""
+    (moves and turns; idle and bump ticks neither count nor break the run), for
+    ``persist`` actions in a row."""
 
     name = "metric_mismatch"
     window: int = 1

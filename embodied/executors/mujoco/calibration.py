@@ -71,9 +71,14 @@ def _route() -> list[tuple[int | None, str]]:
     return route
 
 
+def calibrate(settings: PhysicsSettings | None = None) -> Calibration:
+    """Measure the energy of each action class on nominal friction and fit the model
+    (deterministic; cached per settings)."""
+    return _calibrate(settings or PhysicsSettings())
+
+
 @functools.lru_cache(maxsize=8)
-def calibrate(settings: PhysicsSettings = PhysicsSettings()) -> Calibration:
-    """Measure the energy of each action class on nominal friction and fit the model (deterministic)."""
+def _calibrate(settings: PhysicsSettings) -> Calibration:
     ex = MujocoExecutor(calibration_arena(), EnergyModel(), settings, seed=0)
     rows, joules, by_class = [], [], {}
     for direction, cls in _route():
@@ -85,6 +90,8 @@ def calibrate(settings: PhysicsSettings = PhysicsSettings()) -> Calibration:
             rows.append((0, 0, 0, 0, 1))
         else:
             rows.append(_MOVE[(cls.startswith("rest"), cls.endswith("rest"))] + (0, 0))
+        if ex.diverged:
+            raise RuntimeError(f"calibration: the simulation diverged ({ex.diverged})")
         joules.append(j)
         by_class.setdefault(cls, []).append(j)
     a, b = np.array(rows, dtype=float), np.array(joules)

@@ -14,7 +14,8 @@ An action is one of
   energy.
 * **idle**: the robot holds its pose for ``idle_s`` seconds.
 * **bump**: a move into a rock, a social cell or out of the arena is refused by
-  the motor controller; the robot holds for ``idle_s``.
+  the motor controller; the robot holds for ``idle_s``. A move that times out
+  (see below) without reaching its cell is recorded as a bump too.
 
 Between ticks the robot follows its reference at ``control_hz`` (Kanayama law on
 the EKF estimate, MuJoCo substeps in between). By default the tracker is the
@@ -111,6 +112,7 @@ class MujocoExecutor:
         self.dt = self.substeps * m.opt.timestep
         self._fix_every = max(1, round(1.0 / (self.settings.fix_hz * self.dt)))
         self._wheel_dofs = [m.jnt_dofadr[m.joint(n).id] for n in ("left_wheel", "right_wheel")]
+        self._wheel_qpos = [m.jnt_qposadr[m.joint(n).id] for n in ("left_wheel", "right_wheel")]
         self.floor = FloorFriction(m, spec.truth["friction"], spec.cell_size)
         self.reset()
 
@@ -127,6 +129,9 @@ class MujocoExecutor:
         self.ref_yaw = heading_yaw(self.heading)
         self.localizer = Localizer(robot_pose(self.data), self.settings.fix_sigma)
         self.joules = 0.0
+        self.clock = 0.0                                 # simulated seconds played (kept through a divergence)
+        self.last_pose = robot_pose(self.data)
+        self._yaw = self.last_pose[2]
         self.diverged: str | None = None
         self.cell_energy: dict[Cell, float] = {}
         self.cell_slip: dict[Cell, list[float]] = {}   # cell -> [slip sum, speed sum]
@@ -141,14 +146,18 @@ class MujocoExecutor:
     def apply(self, direction: int | None, continues: bool = False) -> StepResult:
         """Play one tick: idle (None), turn toward ``direction``, or move along it.
         ``continues``: the plan goes on in the same direction after this move."""
-        t0, j0 = self.data.time, self.joules
+        t0, j0 = self.clock, self.joules
         stat = {"slip": [0.0, 0.0], "gap": 0.0, "yaw_gap": 0.0, "timeout": False}
         turned, bumped, risk = 0.0, False, 0.0
         start = self.pos
+        is_move = False
         if self.diverged:
             pass
         elif direction is None:
-            self._hold(stat)
+            if self.moving:
+                self._brake(stat)
+            if not self.diverged:
+                self._hold(stat)
         elif direction != self.heading:
             new = rotate_toward(self.heading, direction)
             turned = turn_amount(self.heading, new) / 2
@@ -166,15 +175,20 @@ class MujocoExecutor:
                 if not self.diverged:
                     self._hold(stat)
             else:
+                is_move = True
                 self._move(target, direction, continues, stat)
-        x, y, yaw = robot_pose(self.data)
+        # After a divergence MuJoCo has reset the state: report the last good pose instead.
+        x, y, yaw = self.last_pose if self.diverged else robot_pose(self.data)
+        if not self.diverged:
+            self.last_pose = (x, y, yaw)
         cell = self._cell_at(x, y)
-        moved = cell != start
+        # The agent learns which cell it is in whatever the action (a brake may slide it over
+        # an edge), but only a move that got somewhere counts as a move.
+        moved = is_move and cell != start
+        self.pos = cell
         if moved:
-            self.pos = cell
-            r, c = cell
-            risk = self._risk[r][c]
-        if not bumped and turned == 0.0 and direction is not None and direction == self.heading and not moved:
+            risk = self._risk[cell[0]][cell[1]]
+        if is_move and not moved:
             bumped = True          # a move that did not get there (timeout on ice)
         if self._cell_at(*self.ref_pos) != self.pos:
             # The robot is not where its reference went (it slid, or timed out short):
@@ -183,7 +197,7 @@ class MujocoExecutor:
             self.ref_pos, self.ref_vel = (est[0], est[1]), (0.0, 0.0)
         slip_sum, slip_norm = stat["slip"]
         path, self._path = self._path, []
-        physics = {"time_s": round(self.data.time - t0, 4), "joules": round(self.joules - j0, 5), "path": path,
+        physics = {"time_s": round(self.clock - t0, 4), "joules": round(self.joules - j0, 5), "path": path,
                    "slip": round(float(slip_sum / slip_norm), 4) if slip_norm > 1e-9 else 0.0,
                    "est_gap": round(stat["gap"], 4), "est_yaw_gap": round(stat["yaw_gap"], 4),
                    "pose": [round(x, 4), round(y, 4), round(yaw, 4)],
@@ -274,6 +288,9 @@ class MujocoExecutor:
         gains = st.gains
         loc = self.localizer
         il, ir = self._wheel_dofs
+        jl, jr = self._wheel_qpos
+        qpos = d.qpos
+        half_step = ts / 2
         force, velocity, qvel = d.actuator_force, d.actuator_velocity, d.qvel
         warnings = self._warnings
         floor = self.floor
@@ -302,32 +319,37 @@ class MujocoExecutor:
             d.ctrl[0], d.ctrl[1] = wheel_speeds(v, w, TRACK, RADIUS, WHEEL_LIMIT)
             floor.update(d)
             joules = 0.0
-            wl = wr = 0.0
+            al, ar = qpos[jl], qpos[jr]
+            t_next = d.time
             for _ in range(substeps):
                 step(m, d)
                 joules += abs(force[0] * velocity[0]) + abs(force[1] * velocity[1])
-                wl += qvel[il]
-                wr += qvel[ir]
-                if warnings[0].number or warnings[1].number or warnings[2].number or warnings[3].number:
-                    self.diverged = _reason(d)
+                # MuJoCo resets a diverged state (time back to 0) and counts a warning:
+                # the clock not advancing is the cheap per-step sign, the counts give the reason.
+                t_next += ts
+                if d.time < t_next - half_step:
                     break
-            joules = float(joules) * ts
-            self.joules += joules
-            if self.diverged:
+            if any(w.number for w in warnings):
+                self.diverged = _reason(d, self.clock)
                 stat["timeout"] = False
                 return
+            joules = float(joules) * ts
+            self.joules += joules
+            self.clock += dt
             # Odometry from the wheels (mean speed over the substeps), then a fix when due.
-            wl, wr = wl / substeps, wr / substeps
-            gyro = float(qvel[5]) + self._gyro_noise()
-            loc.odometry(RADIUS * (wl + wr) / 2 * dt, gyro * dt)
+            # Odometry: wheel encoders and an integrating gyro (angles turned this control
+            # period; the gyro with white rate noise).
+            x, y = float(qpos[0]), float(qpos[1])
+            qw, qx, qy, qz = qpos[3:7]
+            yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+            turn, self._yaw = _wrap(yaw - self._yaw), yaw
+            ds = RADIUS * ((qpos[jl] - al) + (qpos[jr] - ar)) / 2
+            loc.odometry(float(ds), turn + self._gyro_noise() * dt)
             self._ticks += 1
             if self._ticks % self._fix_every == 0:
                 noise = self.rng.normal(0.0, st.fix_sigma, 2)
-                loc.fix((float(d.qpos[0]) + noise[0], float(d.qpos[1]) + noise[1]))
+                loc.fix((x + noise[0], y + noise[1]))
             # Slip, estimate gap and per-cell energy at the true pose.
-            x, y = float(d.qpos[0]), float(d.qpos[1])
-            qw, qx, qy, qz = d.qpos[3:7]
-            yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
             vx, vy, wz = float(qvel[0]), float(qvel[1]), float(qvel[5])
             fwd = vx * math.cos(yaw) + vy * math.sin(yaw)
             rim_l, rim_r = RADIUS * float(qvel[il]), RADIUS * float(qvel[ir])
@@ -387,11 +409,13 @@ class MujocoExecutor:
         return out
 
 
-def _reason(data: mujoco.MjData) -> str:
+def _reason(data: mujoco.MjData, clock: float) -> str:
+    """The divergence warning, at the simulated time of the control period it happened in
+    (MuJoCo's own clock restarts with the reset)."""
     for w in DIVERGENCE:
         if data.warning[w].number > 0:
-            return f"MuJoCo warning {mujoco.mjtWarning(w).name} at t={data.time:.3f} s"
-    return "MuJoCo warning"
+            return f"MuJoCo warning {mujoco.mjtWarning(w).name} at t={clock:.3f} s"
+    return f"MuJoCo warning at t={clock:.3f} s"
 
 
 def plan_time(plan_dirs: list[int], heading: int | None, limits: Limits, cell_size: float) -> float:
@@ -400,11 +424,7 @@ def plan_time(plan_dirs: list[int], heading: int | None, limits: Limits, cell_si
     total, h, moving = 0.0, heading, False
     origin = (0.0, 0.0)
     for i, d in enumerate(plan_dirs):
-        while h is not None and h != d:
-            if moving:
-                total += segment(origin, pass_velocity(origin, _offset(h, cell_size), limits.pass_speed), origin,
-                                 (0.0, 0.0), limits).duration
-                moving = False
+        while h is not None and h != d:       # a plan's move ends at rest before a turn
             new = rotate_toward(h, d)
             total += rotation(0.0, turn_amount(h, new) * math.pi / 4, limits).duration
             h = new
