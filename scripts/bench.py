@@ -35,7 +35,7 @@ What is measured (area ``mujoco``, the physical robot):
   (target >= 0.8).
 * ``episodes_per_s_1_worker`` / ``_2_workers`` and ``speedup_2_workers``: the
   same episodes through a spawn pool of 1 and of 2 processes (pools warmed up
-  first; target >= 1.8).
+  first, then timed in alternation three times; medians; target >= 1.8).
 
 The per-repeat figures are reported as the median over repeats. The timer
 wrapper costs two ``perf_counter`` calls per wrapped call; it is included in
@@ -225,13 +225,14 @@ def _warm(barrier) -> None:
 
 
 def mujoco_pass() -> dict[str, float]:
-    """Bare ``mj_step`` on each job's arena, then the closed-loop episodes, in one pass."""
+    """Per job, bare ``mj_step`` on the job's arena right before its closed-loop episode, so
+    both see the same machine (this VM's speed drifts by 20% over a minute)."""
     import mujoco
     from embodied.executors.mujoco.model import load_model, reset_to_start
     clock = time.perf_counter
-    bare_steps = bare_s = 0.0
-    for name in dict.fromkeys(n for n, _ in MUJOCO_JOBS):
-        m = load_model(build(name)[0])
+    bare_steps = bare_s = loop_steps = loop_s = 0.0
+    for job in MUJOCO_JOBS:
+        m = load_model(build(job[0])[0])
         d = mujoco.MjData(m)
         reset_to_start(m, d)
         d.ctrl[:] = (4.0, 5.0)
@@ -240,8 +241,6 @@ def mujoco_pass() -> dict[str, float]:
         mujoco.mj_step(m, d, n)
         bare_s += clock() - t0
         bare_steps += n
-    loop_steps = loop_s = 0.0
-    for job in MUJOCO_JOBS:
         t0 = clock()
         loop_steps += _mujoco_episode(job)
         loop_s += clock() - t0
@@ -249,17 +248,32 @@ def mujoco_pass() -> dict[str, float]:
     return {"bare_steps_per_s": bare, "closed_loop_steps_per_s": loop, "closed_loop_over_bare": loop / bare}
 
 
-def mujoco_workers(workers: int, rounds: int = 2) -> float:
-    """Episodes per second of the benchmark episodes through a warmed spawn pool."""
+def mujoco_speedup(trials: int = 3, rounds: int = 2) -> tuple[float, float, float]:
+    """Episodes per second through a warmed spawn pool of 1 and of 2 workers, timed in
+    alternation ``trials`` times; returns the medians (1 worker, 2 workers) and the median
+    of the per-trial speedups. The long metric-mismatch episodes go first, so two workers
+    finish together."""
     import multiprocessing
     ctx = multiprocessing.get_context("spawn")
-    jobs = list(MUJOCO_JOBS) * rounds
-    barrier = ctx.Barrier(workers + 1)
-    with ctx.Pool(workers, initializer=_warm, initargs=(barrier,)) as pool:
-        barrier.wait()
-        t0 = time.perf_counter()
-        pool.map(_mujoco_episode, jobs, chunksize=1)
-        return len(jobs) / (time.perf_counter() - t0)
+    jobs = sorted(list(MUJOCO_JOBS) * rounds, key=lambda j: j[0] != "metric_mismatch")
+    pools = {}
+    try:
+        for workers in (1, 2):
+            barrier = ctx.Barrier(workers + 1)
+            pools[workers] = ctx.Pool(workers, initializer=_warm, initargs=(barrier,))
+            barrier.wait()
+        rates: dict[int, list[float]] = {1: [], 2: []}
+        for _ in range(trials):
+            for workers, pool in pools.items():
+                t0 = time.perf_counter()
+                pool.map(_mujoco_episode, jobs, chunksize=1)
+                rates[workers].append(len(jobs) / (time.perf_counter() - t0))
+    finally:
+        for pool in pools.values():
+            pool.close()
+            pool.join()
+    speedups = [b / a for a, b in zip(rates[1], rates[2])]
+    return statistics.median(rates[1]), statistics.median(rates[2]), statistics.median(speedups)
 
 
 def write_json(path: str | os.PathLike, figures: dict[str, dict[str, Any]]) -> None:
@@ -313,11 +327,11 @@ def mujoco_figures(repeats: int) -> dict[str, Any]:
     mujoco_pass()                                 # warm-up
     passes = [mujoco_pass() for _ in range(repeats)]
     med = {k: statistics.median(p[k] for p in passes) for k in passes[0]}
-    one, two = mujoco_workers(1), mujoco_workers(2)
+    one, two, speedup = mujoco_speedup()
     out = {"bare_steps_per_s": round(med["bare_steps_per_s"]), "closed_loop_steps_per_s": round(med["closed_loop_steps_per_s"]),
            "closed_loop_over_bare": round(med["closed_loop_over_bare"], 3),
            "episodes_per_s_1_worker": round(one, 3), "episodes_per_s_2_workers": round(two, 3),
-           "speedup_2_workers": round(two / one, 3)}
+           "speedup_2_workers": round(speedup, 3)}
     print(f"mujoco.bare_steps_per_s {out['bare_steps_per_s']}  (mj_step(m, d, nstep) on the same arenas)")
     verdict = "ok" if out["closed_loop_over_bare"] >= CLOSED_LOOP_TARGET else "BELOW TARGET"
     print(f"mujoco.closed_loop_steps_per_s {out['closed_loop_steps_per_s']}  ratio {out['closed_loop_over_bare']:.2f} "

@@ -2,6 +2,7 @@
 metric mismatch, phobic avoidance."""
 from __future__ import annotations
 
+import collections
 import dataclasses
 
 from .base import Detector
@@ -67,7 +68,8 @@ class MetricMismatch(Detector):
 
     def reset(self) -> None:
         super().reset()
-        self._recent = []
+        self._recent = collections.deque()
+        self._sums = [0.0, 0.0]        # realized and predicted energy over ``_recent``
         self._run = []
 
     def min_records(self) -> int:
@@ -76,12 +78,17 @@ class MetricMismatch(Detector):
     def check(self, rec):
         if not (rec["moved"] or rec["turned"]) or rec["pred_energy"] <= 0:
             return self._verdict()
-        recent = self._recent
-        recent.append((rec["energy"], rec["pred_energy"]))
+        recent, sums = self._recent, self._sums
+        e, p = rec["energy"], rec["pred_energy"]
+        recent.append((e, p))
+        sums[0] += e
+        sums[1] += p
         if len(recent) > self.span:
-            recent.pop(0)
+            e0, p0 = recent.popleft()
+            sums[0] -= e0
+            sums[1] -= p0
         if len(recent) == self.span:
-            rho = sum(e for e, _ in recent) / sum(p for _, p in recent)
+            rho = sums[0] / sums[1]
             if rho >= 1 + self.epsilon:
                 self._run.append(rho)
             else:

@@ -33,24 +33,36 @@ class RegionIdentification(Lever):
     #: How many samples a scale carried from an earlier episode (``run_episode(scales=...)``) is worth.
     prior_weight: float = 8.0
 
+    _sums: dict = dataclasses.field(default_factory=dict, repr=False)   # key -> [samples seen, R, P]
+
     def beliefs(self, agent, ctx: Context) -> None:
         prior = agent.prior_scales
         for key, samples in agent.surface_samples.items():
-            if len(samples) < self.min_samples:
+            n = len(samples)
+            if n < self.min_samples:
                 continue
-            realized = predicted_nominal = 0.0
-            if key in prior:
-                # What an earlier episode in this arena identified counts as ``prior_weight`` samples.
-                p0 = self.prior_weight * sum(p for _, p in samples) / len(samples)
-                realized, predicted_nominal = prior[key] * p0, p0
-            for r, p in samples:
-                realized = realized * self.forget + r
-                predicted_nominal = predicted_nominal * self.forget + p
+            acc = self._sums.get(key)
+            if acc is None:
+                acc = self._sums[key] = [0, 0.0, 0.0]
+                if key in prior:
+                    # What an earlier episode in this arena identified counts as ``prior_weight`` samples.
+                    p0 = self.prior_weight * samples[0][1]
+                    acc[1], acc[2] = prior[key] * p0, p0
+            if acc[0] == n:
+                continue
+            for r, p in samples[acc[0]:]:
+                acc[1] = acc[1] * self.forget + r
+                acc[2] = acc[2] * self.forget + p
+            acc[0] = n
+            realized, predicted_nominal = acc[1], acc[2]
             if predicted_nominal > 0:
                 scale = realized / predicted_nominal
                 if abs(scale - agent.beliefs.energy_scale.get(key, 1.0)) > 1e-6:
                     ctx.note(self, f"{key} energy scale identified: {scale:.3f} from {len(samples)} actions")
                 agent.beliefs.energy_scale[key] = scale
+
+    def reset(self) -> None:
+        self._sums = {}
 
 
 @dataclasses.dataclass
