@@ -248,7 +248,7 @@ def mujoco_pass() -> dict[str, float]:
     return {"bare_steps_per_s": bare, "closed_loop_steps_per_s": loop, "closed_loop_over_bare": loop / bare}
 
 
-def mujoco_speedup(trials: int = 3, rounds: int = 2) -> tuple[float, float, float]:
+def mujoco_speedup(trials: int = 3, rounds: int = 3) -> tuple[float, float, float]:
     """Episodes per second through a warmed spawn pool of 1 and of 2 workers, timed in
     alternation ``trials`` times; returns the medians (1 worker, 2 workers) and the median
     of the per-trial speedups. The long metric-mismatch episodes go first, so two workers

@@ -12,7 +12,8 @@ An action is one of
   changed under it) it first brakes back to the cell centre, then a jerk-limited
   yaw profile turns it. Hesitation and reversals are physical motion, with their
   energy.
-* **idle**: the robot holds its pose for ``idle_s`` seconds.
+* **idle**: the robot holds its pose for ``idle_s`` seconds (braking first if it
+  is still moving).
 * **bump**: a move into a rock, a social cell or out of the arena is refused by
   the motor controller; the robot holds for ``idle_s``. A move that times out
   (see below) without reaching its cell is recorded as a bump too.
