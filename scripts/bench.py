@@ -34,8 +34,10 @@ What is measured (area ``mujoco``, the physical robot):
   the same arenas, in the same run. ``closed_loop_over_bare`` is their ratio
   (target >= 0.8).
 * ``episodes_per_s_1_worker`` / ``_2_workers`` and ``speedup_2_workers``: the
-  same episodes through a spawn pool of 1 and of 2 processes (pools warmed up
-  first, then timed in alternation three times; medians; target >= 1.8).
+  same episodes, six rounds of them (36 episodes: with fewer, the last short
+  episode leaves one worker idle for a noticeable share of the batch), through
+  a spawn pool of 1 and of 2 processes (pools warmed up first, then timed in
+  alternation three times; medians; target >= 1.8).
 
 The per-repeat figures are reported as the median over repeats. The timer
 wrapper costs two ``perf_counter`` calls per wrapped call; it is included in
@@ -248,7 +250,7 @@ def mujoco_pass() -> dict[str, float]:
     return {"bare_steps_per_s": bare, "closed_loop_steps_per_s": loop, "closed_loop_over_bare": loop / bare}
 
 
-def mujoco_speedup(trials: int = 3, rounds: int = 3) -> tuple[float, float, float]:
+def mujoco_speedup(trials: int = 3, rounds: int = 6) -> tuple[float, float, float]:
     """Episodes per second through a warmed spawn pool of 1 and of 2 workers, timed in
     alternation ``trials`` times; returns the medians (1 worker, 2 workers) and the median
     of the per-trial speedups. The long metric-mismatch episodes go first, so two workers
