@@ -100,3 +100,15 @@ def test_trace_round_trips_through_jsonl(tmp_path):
     (tmp_path / "cut.jsonl").write_text((tmp_path / "t.jsonl").read_text()[:-40])
     with pytest.raises(ValueError, match="not valid JSON"):
         read_jsonl(tmp_path / "cut.jsonl")
+
+
+def test_identified_ice_scale_reroutes_the_planner():
+    """Region tagging: with the ice's energy scale carried from an earlier episode, the
+    planner takes the detour it did not know it needed (grid executor, no physics)."""
+    spec = parse_ascii(".........\n>~~~~~~~F\n.........\n", "ice_shortcut")
+    cfg = AgentConfig(unmodelled_terrain=True)
+    naive = run_episode(spec, cfg, Governor.default(), 0, oracle=False)
+    assert naive.records[0]["first"] == "E" and sum(r["ice"] for r in naive.records) == 7
+    told = run_episode(spec, cfg, Governor.default(), 0, oracle=False, scales={"ice": 1.75})
+    assert told.records[0]["first"] in ("N", "S") and not any(r["ice"] for r in told.records)
+    assert told.summary["reached_goal"]

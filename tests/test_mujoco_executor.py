@@ -149,3 +149,26 @@ def test_idle_after_a_pass_through_move_brings_the_robot_to_rest():
     assert ex.moving
     r = ex.apply(None)
     assert not ex.moving and not r.moved and r.pos == (1, 1)
+
+
+def test_cli_runs_on_the_robot_and_the_path_picture_draws_it(tmp_path, capsys):
+    import json
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from embodied.cli import main
+    out = tmp_path / "run"
+    assert main(["run", "--scenario", "clean_open", "--physics", "mujoco", "--out", str(out)]) == 0
+    assert "mujoco:" in capsys.readouterr().out
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["physics"] == "mujoco" and summary["mujoco"]["planned_cells"]
+    first = json.loads((out / "trace.jsonl").read_text().splitlines()[0])
+    assert {"time_s", "joules", "slip", "est_gap", "pose", "path"} <= set(first)
+    root = Path(__file__).resolve().parents[1]
+    svg = tmp_path / "p.svg"
+    proc = subprocess.run([sys.executable, str(root / "scripts" / "path_svg.py"), str(out), str(svg)],
+                          capture_output=True, text=True, env={**os.environ, "PYTHONPATH": str(root)})
+    assert proc.returncode == 0, proc.stderr
+    text = svg.read_text()
+    assert text.startswith("<svg") and text.count("<polyline") > 2
