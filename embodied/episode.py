@@ -138,6 +138,7 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
         summary = summarize([], False, bank.report(), None, None, 0, spec.cell_size)
         summary["infeasible"] = "no path from the start to any goal"
         summary["physics"] = physics
+        summary["identified_scales"] = {}
         return Episode(records, summary)
     if oracle is True:
         ora = run_episode(oracle_spec(spec), oracle_config(cfg), None, seed, oracle=False, energy=energy,
@@ -184,6 +185,8 @@ def run_episode(spec: ArenaSpec, cfg: AgentConfig | None = None, governor: Gover
     if calibration is not None:
         summary.update(physical_summary(records, executor, predicted_time, calibration))
         summary["mujoco"]["planned_cells"] = planned
+        # On the robot, time is seconds against the Ruckig prediction, not ticks.
+        summary["rho"]["time"] = summary["mujoco"]["rho_time"]
     return Episode(records, summary)
 
 

@@ -279,9 +279,9 @@ class MujocoExecutor:
     def _track(self, ref, duration: float, stop_at, yaw_at, stat: dict, wait: bool = True) -> None:
         """Follow ``ref(tau) -> (x, y, yaw, v, w)`` for ``duration`` of reference time.
 
-        The reference time advances by ``dt`` per control tick, scaled down while
-        the robot lags. With ``wait``, the action also waits (up to the timeout) for
-        the robot to reach ``stop_at`` or the yaw ``yaw_at``.
+        The reference time advances by ``dt`` per control tick (scaled down while the
+        robot lags, with ``time_scaling``). With ``wait``, the action also waits (up
+        to the timeout) for the robot to reach ``stop_at`` or the yaw ``yaw_at``.
         """
         st = self.settings
         m, d = self.model, self.data
@@ -337,9 +337,8 @@ class MujocoExecutor:
             joules = float(joules) * ts
             self.joules += joules
             self.clock += dt
-            # Odometry from the wheels (mean speed over the substeps), then a fix when due.
             # Odometry: wheel encoders and an integrating gyro (angles turned this control
-            # period; the gyro with white rate noise).
+            # period; the gyro with white rate noise); then a position fix when one is due.
             x, y = float(qpos[0]), float(qpos[1])
             qw, qx, qy, qz = qpos[3:7]
             yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
