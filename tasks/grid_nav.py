@@ -1,0 +1,239 @@
+"""Grid-navigation domain: the differential-drive robot on a tiled arena, as dm_control tasks.
+
+The model is built from ``assets/diffdrive`` and an ``ArenaSpec`` by
+``embodied.executors.mujoco.mjcf`` (the same scene the MuJoCo executor drives).
+Actions are the two wheel speed commands [rad/s]. The episode ends at the goal
+(discount 0) or at the time limit.
+"""
+from __future__ import annotations
+
+import collections
+import os
+
+os.environ.setdefault("MUJOCO_GL", "osmesa")
+
+import numpy as np  # noqa: E402
+from dm_control import mujoco  # noqa: E402
+from dm_control.rl import control  # noqa: E402
+from dm_control.suite import base  # noqa: E402
+from dm_control.utils import containers, rewards  # noqa: E402
+
+from embodied.arena import KINDS, ArenaSpec, from_dict, load, parse_ascii  # noqa: E402
+from embodied.executors.mujoco.mjcf import arena_xml, cell_centre, robot_xml  # noqa: E402
+from embodied.executors.mujoco.physics import FloorFriction  # noqa: E402
+from embodied.scenarios import build  # noqa: E402
+
+_DEFAULT_TIME_LIMIT = 40       # [s]
+_CONTROL_TIMESTEP = 0.02       # [s]: 50 Hz, 10 physics steps
+WINDOW_RADIUS = 2              # the terrain window around the robot (Chebyshev), 5 x 5 cells
+POWER_SCALE = 2.0              # [W]: actuator power at which the energy term of the reward halves
+SUITE = containers.TaggedTasks()
+
+
+def get_model_and_assets(spec: ArenaSpec) -> tuple[str, dict[str, bytes]]:
+    """The MJCF of an arena with the robot, and the assets it includes."""
+    return arena_xml(spec), {"diffdrive.xml": robot_xml().encode()}
+
+
+def _scenario(name: str) -> ArenaSpec:
+    return build(name)[0]
+
+
+class Environment(control.Environment):
+    """``control.Environment`` whose ``close`` frees the render contexts (dm_env's is a no-op,
+    and contexts left to the interpreter's exit print tracebacks)."""
+
+    def close(self) -> None:
+        self.physics.free_render_contexts()
+
+
+def _environment(spec: ArenaSpec, time_limit: float, random, environment_kwargs) -> Environment:
+    physics = Physics.from_xml_string(*get_model_and_assets(spec))
+    physics.attach(spec)
+    kwargs = {"control_timestep": _CONTROL_TIMESTEP, **(environment_kwargs or {})}
+    return Environment(physics, GridNav(spec, random=random), time_limit=time_limit, **kwargs)
+
+
+@SUITE.add("benchmarking", "easy")
+def reach_goal(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=None):
+    """Open 10x10 arena: drive to the goal."""
+    return _environment(_scenario("clean_open"), time_limit, random, environment_kwargs)
+
+
+@SUITE.add("benchmarking", "ice")
+def ice_crossing(time_limit=_DEFAULT_TIME_LIMIT * 2, random=None, environment_kwargs=None):
+    """A zig-zag across an ice band (friction 0.05) between rocks."""
+    return _environment(_scenario("metric_mismatch"), time_limit, random, environment_kwargs)
+
+
+@SUITE.add("benchmarking", "hard")
+def corridor(time_limit=_DEFAULT_TIME_LIMIT * 2, random=None, environment_kwargs=None):
+    """Two long, nearly equal corridors to the goal."""
+    return _environment(_scenario("corridor_thrashing"), time_limit, random, environment_kwargs)
+
+
+@SUITE.add("partial_observability")
+def fog(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=None):
+    """Fogged cells: the belief-cost window shows them unknown until the robot is near."""
+    return _environment(_scenario("clean_fog"), time_limit, random, environment_kwargs)
+
+
+@SUITE.add("custom")
+def from_arena(arena=None, time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=None):
+    """Any arena: an ``ArenaSpec``, its JSON dict, ASCII map text, or a ``.txt``/``.json`` path."""
+    return _environment(to_spec(arena), time_limit, random, environment_kwargs)
+
+
+def to_spec(arena) -> ArenaSpec:
+    """An ``ArenaSpec`` from what ``from_arena`` accepts; a clear ``ValueError`` otherwise."""
+    if isinstance(arena, ArenaSpec):
+        return arena
+    if isinstance(arena, dict):
+        return from_dict(arena, arena.get("name", "task_kwargs"))
+    if isinstance(arena, (str, os.PathLike)):
+        text = str(arena)
+        if "\n" in text:
+            return parse_ascii(text, "task_kwargs")
+        return load(text)
+    raise ValueError(f"task_kwargs.arena: expected an ArenaSpec, a dict, ASCII map text or a file path, "
+                     f"got {type(arena).__name__}")
+
+
+class Physics(mujoco.Physics):
+    """Physics for the grid-navigation domain; ``attach`` gives it its arena."""
+
+    def attach(self, spec: ArenaSpec) -> None:
+        """Bind the arena (cells, friction) and reset the energy meter."""
+        self._spec = spec
+        self._floor = FloorFriction(self.model.ptr, spec.truth["friction"], spec.cell_size)
+        self._joules = 0.0
+
+    def step(self, nstep: int = 1) -> None:
+        """Advance ``nstep`` physics steps, integrating actuator power at every one."""
+        dt = self.model.opt.timestep
+        for _ in range(nstep):
+            super().step()
+            self._joules += self.actuator_power() * dt
+
+    def after_reset(self) -> None:
+        super().after_reset()
+        self._joules = 0.0     # (set before ``attach`` too: dm_control may reset while building)
+
+    def free_render_contexts(self) -> None:
+        """Free the OpenGL and MuJoCo render contexts now (rendering again makes new ones)."""
+        with self._contexts_lock:
+            if self._contexts:
+                self._free_rendering_contexts()
+
+    def update_floor(self) -> None:
+        """Set each wheel's floor plane to the friction of the tile under it."""
+        self._floor.update(self.data.ptr)
+
+    def robot_pose(self) -> np.ndarray:
+        """x [m], y [m], yaw [rad] of the robot."""
+        x, y = self.data.qpos[0], self.data.qpos[1]
+        w, qx, qy, z = self.data.qpos[3:7]
+        return np.array([x, y, np.arctan2(2 * (w * z + qx * qy), 1 - 2 * (qy * qy + z * z))])
+
+    def base_velocity(self) -> np.ndarray:
+        """Forward speed [m/s] in the world plane (x, y) and yaw rate [rad/s]."""
+        return np.array([self.data.qvel[0], self.data.qvel[1], self.data.qvel[5]])
+
+    def wheel_speeds(self) -> np.ndarray:
+        """Left and right wheel angular speeds [rad/s]."""
+        return self.named.data.qvel[["left_wheel", "right_wheel"]].copy()
+
+    def cell(self) -> tuple[int, int]:
+        """The grid cell (row, col) under the robot."""
+        s = self._spec.cell_size
+        h, w = self._spec.shape
+        x, y = self.data.qpos[0], self.data.qpos[1]
+        return (min(max(int(h - y / s), 0), h - 1), min(max(int(x / s), 0), w - 1))
+
+    def on_ice(self) -> bool:
+        """Whether the robot stands on an ice tile."""
+        return int(self._spec.kinds[self.cell()]) == KINDS["ice"]
+
+    def actuator_power(self) -> float:
+        """Sum over the wheels of |force x velocity| [W]."""
+        return float(np.abs(self.data.actuator_force * self.data.actuator_velocity).sum())
+
+    def energy(self) -> float:
+        """Actuator energy since the episode began [J]."""
+        return self._joules
+
+    def goal_vector(self) -> np.ndarray:
+        """The nearest goal's centre relative to the robot, in the robot's frame [m]."""
+        x, y, yaw = self.robot_pose()
+        goals = [cell_centre(self._spec, g) for g in self._spec.goals]
+        gx, gy = min(goals, key=lambda g: (g[0] - x) ** 2 + (g[1] - y) ** 2)
+        c, s = np.cos(yaw), np.sin(yaw)
+        return np.array([c * (gx - x) + s * (gy - y), -s * (gx - x) + c * (gy - y)])
+
+
+class GridNav(base.Task):
+    """Reach the goal; the reward mixes closeness to it with an energy term, in [0, 1]."""
+
+    def __init__(self, spec: ArenaSpec, random=None) -> None:
+        self._spec = spec
+        self._windows = _terrain_layers(spec)
+        self._diag = float(np.hypot(*spec.shape)) * spec.cell_size
+        super().__init__(random=random)
+
+    def initialize_episode(self, physics: Physics) -> None:
+        """Start at the arena's start pose; a small random heading jitter (±3°) from ``random``."""
+        physics.reset(physics.model.key("start").id)
+        jitter = self.random.uniform(-0.05, 0.05)
+        w, _, _, z = physics.data.qpos[3:7]
+        yaw = 2 * np.arctan2(z, w) + jitter
+        physics.data.qpos[3:7] = [np.cos(yaw / 2), 0.0, 0.0, np.sin(yaw / 2)]
+        physics.after_reset()
+        physics.update_floor()
+        self._unseen = self._windows["fog"].copy()
+        super().initialize_episode(physics)
+
+    def before_step(self, action, physics: Physics) -> None:
+        physics.update_floor()
+        super().before_step(action, physics)
+
+    def get_observation(self, physics: Physics) -> collections.OrderedDict:
+        obs = collections.OrderedDict()
+        x, y, yaw = physics.robot_pose()
+        obs["position"] = np.array([x, y])
+        obs["heading"] = np.array([np.cos(yaw), np.sin(yaw)])
+        obs["velocity"] = physics.base_velocity()
+        obs["wheel_speeds"] = physics.wheel_speeds()
+        obs["goal"] = physics.goal_vector()
+        r, c = physics.cell()
+        k = 2 * WINDOW_RADIUS + 1
+        # The robot sees the cells next to it (Chebyshev radius 1): their fog lifts for good.
+        self._unseen[r + WINDOW_RADIUS - 1:r + WINDOW_RADIUS + 2, c + WINDOW_RADIUS - 1:c + WINDOW_RADIUS + 2] = 0.0
+        obs["terrain"] = self._windows["friction"][r:r + k, c:c + k].copy()
+        obs["belief_cost"] = self._windows["cost"][r:r + k, c:c + k] + self._unseen[r:r + k, c:c + k]
+        obs["energy"] = np.array([physics.energy()])
+        return obs
+
+    def get_reward(self, physics: Physics) -> float:
+        distance = float(np.linalg.norm(physics.goal_vector()))
+        close = rewards.tolerance(distance, bounds=(0.0, self._spec.cell_size / 2), margin=self._diag,
+                                  sigmoid="linear", value_at_margin=0.0)
+        thrift = 1.0 / (1.0 + physics.actuator_power() / POWER_SCALE)
+        return float(close * (0.8 + 0.2 * thrift))
+
+    def get_termination(self, physics: Physics):
+        if np.linalg.norm(physics.goal_vector()) < self._spec.cell_size / 2:
+            return 0.0
+        return None
+
+
+def _terrain_layers(spec: ArenaSpec) -> dict[str, np.ndarray]:
+    """Friction, planning cost (``1 + energy + 4 risk``, 10 where blocked) and the fog's extra
+    cost of an unseen cell (1.0) per cell, padded by ``WINDOW_RADIUS`` cells of wall so the
+    window around any cell is a plain slice."""
+    blocked = ~spec.passable()
+    cost = np.where(blocked, 10.0, 1.0 + spec.truth["energy"] + 4.0 * spec.truth["risk"])
+    friction = np.where(blocked, 0.0, spec.truth["friction"])
+    pad = WINDOW_RADIUS
+    return {"friction": np.pad(friction, pad, constant_values=0.0).astype(float),
+            "cost": np.pad(cost, pad, constant_values=10.0).astype(float),
+            "fog": np.pad(spec.fog.astype(float), pad, constant_values=0.0)}

@@ -1,0 +1,127 @@
+"""dm_control suite tasks: the dm_env contract, determinism, observations, rendering."""
+import os
+import unittest
+
+os.environ.setdefault("MUJOCO_GL", "osmesa")
+
+import numpy as np
+import pytest
+
+pytest.importorskip("dm_control")
+from dm_env import test_utils  # noqa: E402
+
+import tasks  # noqa: E402
+from embodied.scenarios import build  # noqa: E402
+
+SHORT = 0.3          # [s] of simulated time: the end-of-episode contract is reached quickly
+CLEAN_OPEN = "\n".join(["....F", ".....", "..^.."])
+
+
+def _kwargs(task):
+    kwargs = {"time_limit": SHORT, "random": 7}
+    if task == "from_arena":
+        kwargs["arena"] = CLEAN_OPEN
+    return kwargs
+
+
+def _make_contract_case(domain, task):
+    class Case(test_utils.EnvironmentTestMixin, unittest.TestCase):
+        def make_object_under_test(self):
+            self.env = tasks.load(domain, task, task_kwargs=_kwargs(task))
+            return self.env
+
+        def tearDown(self):
+            self.env.close()
+
+    Case.__name__ = Case.__qualname__ = f"TestContract_{domain}_{task}"
+    return Case
+
+
+for _domain, _task in tasks.ALL_TASKS:
+    globals()[f"TestContract_{_domain}_{_task}"] = _make_contract_case(_domain, _task)
+
+
+def _rollout(domain, task, seed, steps=15):
+    env = tasks.load(domain, task, task_kwargs={**_kwargs(task), "time_limit": 5.0, "random": seed})
+    rng = np.random.default_rng(0)
+    ts = env.reset()
+    out = [ts.observation]
+    for _ in range(steps):
+        ts = env.step(rng.uniform(-20, 20, 2))
+        out.append(ts.observation)
+        assert 0.0 <= ts.reward <= 1.0
+    env.close()
+    return out
+
+
+@pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
+def test_same_seed_same_observations(domain, task):
+    a, b = _rollout(domain, task, 3), _rollout(domain, task, 3)
+    for x, y in zip(a, b):
+        for k in x:
+            np.testing.assert_array_equal(x[k], y[k])
+    c = _rollout(domain, task, 4, steps=0)
+    assert not np.array_equal(a[0]["heading"], c[0]["heading"]), "the seed moves the start heading"
+
+
+@pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
+def test_renders_from_both_cameras(domain, task):
+    env = tasks.load(domain, task, task_kwargs=_kwargs(task))
+    env.reset()
+    for camera in ("top", "follow"):
+        frame = env.physics.render(height=48, width=64, camera_id=camera)
+        assert frame.shape == (48, 64, 3) and frame.std() > 1.0, f"{camera} frame is blank"
+    env.close()
+
+
+def test_physics_accessors_see_the_ice_and_count_energy():
+    env = tasks.load("grid_nav", "ice_crossing", task_kwargs={"random": 0})
+    env.reset()
+    physics = env.physics
+    spec = build("metric_mismatch")[0]
+    assert physics.cell() == spec.start and not physics.on_ice()
+    assert physics.energy() == 0.0
+    for _ in range(25):
+        env.step([10.0, 10.0])
+    assert physics.energy() > 0 and physics.actuator_power() >= 0
+    x, y, _ = physics.robot_pose()
+    assert np.isfinite([x, y]).all()
+    obs = env.task.get_observation(physics)
+    assert obs["terrain"].shape == (5, 5) and obs["belief_cost"].shape == (5, 5)
+    env.close()
+
+
+def test_goal_ends_the_episode_with_discount_zero():
+    env = tasks.load("grid_nav", "from_arena", task_kwargs={"arena": ">F\n", "random": 0})
+    ts = env.reset()
+    for _ in range(200):
+        ts = env.step([8.0, 8.0])
+        if ts.last():
+            break
+    assert ts.last() and ts.discount == 0.0 and ts.reward > 0.9
+    env.close()
+
+
+@pytest.mark.parametrize("call,needle", [
+    (lambda: tasks.load("maze", "reach_goal"), "domain_name"),
+    (lambda: tasks.load("grid_nav", "fly"), "task_name"),
+    (lambda: tasks.load("grid_nav", "reach_goal", task_kwargs={"arena": "x"}), "task_kwargs"),
+    (lambda: tasks.load("grid_nav", "from_arena", task_kwargs={"arena": 3}), "task_kwargs.arena"),
+    (lambda: tasks.load("grid_nav", "from_arena"), "task_kwargs.arena"),
+])
+def test_bad_arguments_are_refused_clearly(call, needle):
+    with pytest.raises(ValueError, match=needle.replace(".", r"\.")):
+        call()
+
+
+def test_a_rendering_process_exits_cleanly():
+    import subprocess
+    import sys
+    code = ("import tasks\n"
+            "env = tasks.load('grid_nav', 'reach_goal')\n"
+            "env.reset()\n"
+            "env.physics.render(height=48, width=64, camera_id='top')\n"
+            "env.close()\n")
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env={**os.environ, "MUJOCO_GL": "osmesa"})
+    assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
