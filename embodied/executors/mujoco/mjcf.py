@@ -101,9 +101,10 @@ def arena_xml(spec: ArenaSpec) -> str:
   <visual>
     <quality shadowsize="0" offsamples="0"/>
     <global offwidth="640" offheight="480"/>
+    <headlight ambient="0.35 0.35 0.35" diffuse="0.25 0.25 0.25" specular="0 0 0"/>
   </visual>
   <worldbody>
-    <light name="sun" pos="{width / 2:.3f} {height / 2:.3f} 6" dir="0 0 -1" directional="true"/>
+    <light name="sun" pos="{width / 2:.3f} {height / 2:.3f} 6" dir="0 0 -1" directional="true" diffuse="0.45 0.45 0.45" specular="0 0 0"/>
     <camera name="top" pos="{width / 2:.3f} {height / 2:.3f} {top:.3f}" xyaxes="1 0 0 0 1 0"/>
     {body}
   </worldbody>
