@@ -33,6 +33,13 @@ What is measured (area ``mujoco``, the physical robot):
   governor, Ruckig, tracking law, EKF, energy every step, slip, detectors) on
   the same arenas, in the same run. ``closed_loop_over_bare`` is their ratio
   (target >= 0.8).
+* ``dmc.task_over_stock`` (area ``dmc``): environment steps per second of
+  ``tasks.load("grid_nav", "reach_goal")`` over those of a stock
+  ``control.Environment`` on the same model with a minimal task (positions and
+  velocities as observation, zero reward) and the same control step, timed in
+  alternation (target >= 0.9: our observation, reward, floor friction and
+  per-step energy cost at most 10% on top of dm_control). Bare ``mj_step`` on
+  the same model is printed for scale.
 * ``episodes_per_s_1_worker`` / ``_2_workers`` and ``speedup_2_workers``: the
   same episodes, six rounds of them (36 episodes: with fewer, the last short
   episode leaves one worker idle for a noticeable share of the batch), through
@@ -72,14 +79,17 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Iterator
 
-from embodied.episode import run_episode
-from embodied.governor import Governor
-from embodied.planning import GridPlanner, LocalPlanner
-from embodied.scenarios import BEHAVIOUR_SCENARIOS, build, variant_for_seed
+os.environ.setdefault("MUJOCO_GL", "osmesa")      # before anything imports MuJoCo or dm_control
+
+from embodied.episode import run_episode  # noqa: E402
+from embodied.governor import Governor  # noqa: E402
+from embodied.planning import GridPlanner, LocalPlanner  # noqa: E402
+from embodied.scenarios import BEHAVIOUR_SCENARIOS, build, variant_for_seed  # noqa: E402
 
 EPISODE_OVER_ASTAR_TARGET = 2.0      # at most
 CLOSED_LOOP_TARGET = 0.8             # at least, of bare mj_step
 SPEEDUP_TARGET = 1.8                 # at least, with 2 workers
+DMC_TARGET = 0.9                     # at least: our task over a stock dm_control loop
 #: The MuJoCo benchmark episodes: (scenario, governed), seed 0, identity variant.
 #: The arena models' physics step [s] (``mjcf.arena_xml``).
 TIMESTEP = 0.002
@@ -278,6 +288,63 @@ def mujoco_speedup(trials: int = 3, rounds: int = 6) -> tuple[float, float, floa
     return statistics.median(rates[1]), statistics.median(rates[2]), statistics.median(speedups)
 
 
+def dmc_figures(repeats: int, steps: int = 1500) -> dict[str, Any]:
+    """Our task's environment steps per second against a stock dm_control loop on the same model."""
+    import collections
+
+    import mujoco
+    import numpy as np
+    from dm_control import mujoco as dm_mujoco
+    from dm_control.rl import control
+    from dm_control.suite import base
+
+    import tasks
+    from tasks import grid_nav
+
+    class StockTask(base.Task):
+        def initialize_episode(self, physics):
+            physics.reset(physics.model.key("start").id)
+
+        def get_observation(self, physics):
+            return collections.OrderedDict(position=physics.data.qpos.copy(), velocity=physics.data.qvel.copy())
+
+        def get_reward(self, physics):
+            return 0.0
+
+    ours = tasks.load("grid_nav", "reach_goal", task_kwargs={"random": 0, "time_limit": 1e6})
+    spec = build("clean_open")[0]
+    stock = control.Environment(dm_mujoco.Physics.from_xml_string(*grid_nav.get_model_and_assets(spec)),
+                                StockTask(random=0), time_limit=1e6, control_timestep=grid_nav._CONTROL_TIMESTEP)
+    action = np.array([4.0, 5.0])                 # a gentle circle, inside the arena
+
+    def rate(env) -> float:
+        env.reset()
+        t0 = time.perf_counter()
+        for _ in range(steps):
+            env.step(action)
+        return steps / (time.perf_counter() - t0)
+
+    rate(ours), rate(stock)                       # warm-up
+    pairs = [(rate(ours), rate(stock)) for _ in range(repeats)]
+    m = stock.physics.model.ptr
+    d = mujoco.MjData(m)
+    n = steps * 10
+    t0 = time.perf_counter()
+    mujoco.mj_step(m, d, n)
+    bare = n / 10 / (time.perf_counter() - t0)
+    ours.close()
+    stock.close()
+    ratio = statistics.median(a / b for a, b in pairs)
+    out = {"task_steps_per_s": round(statistics.median(a for a, _ in pairs)),
+           "stock_steps_per_s": round(statistics.median(b for _, b in pairs)),
+           "bare_env_steps_per_s": round(bare), "task_over_stock": round(ratio, 3)}
+    verdict = "ok" if ratio >= DMC_TARGET else "BELOW TARGET"
+    print(f"dmc.task_over_stock {ratio:.3f} (target >= {DMC_TARGET}) {verdict}  "
+          f"(ours {out['task_steps_per_s']}, stock {out['stock_steps_per_s']} env steps/s; "
+          f"bare mj_step {out['bare_env_steps_per_s']} per 10 steps)")
+    return out
+
+
 def write_json(path: str | os.PathLike, figures: dict[str, dict[str, Any]]) -> None:
     """Write ``figures`` atomically: a temp file beside ``path``, then ``os.replace``."""
     path = Path(path)
@@ -303,7 +370,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--seeds", type=int, default=None, help="seeds per scenario and mode (default 5, quick 2)")
     ap.add_argument("--profile", type=int, default=0, metavar="N",
                     help="also cProfile N seeds of every scenario and print the top entries by tottime")
-    ap.add_argument("--area", choices=("grid", "mujoco", "all"), default="all", help="what to measure")
+    ap.add_argument("--area", choices=("grid", "mujoco", "dmc", "all"), default="all", help="what to measure")
     args = ap.parse_args(argv)
     repeats = args.repeats or (2 if args.quick else 5)
     seeds = args.seeds or (2 if args.quick else 5)
@@ -316,6 +383,8 @@ def main(argv: list[str] | None = None) -> int:
         figures["grid"] = grid_figures(args, repeats, seeds)
     if args.area in ("mujoco", "all"):
         figures["mujoco"] = mujoco_figures(repeats)
+    if args.area in ("dmc", "all"):
+        figures["dmc"] = dmc_figures(repeats)
     if args.json:
         write_json(args.json, figures)
         print(f"# wrote {args.json}")

@@ -8,15 +8,17 @@ Actions are the two wheel speed commands [rad/s]. The episode ends at the goal
 from __future__ import annotations
 
 import collections
+import math
 import os
 
 os.environ.setdefault("MUJOCO_GL", "osmesa")
 
 import numpy as np  # noqa: E402
 from dm_control import mujoco  # noqa: E402
+import mujoco as _mj  # noqa: E402
 from dm_control.rl import control  # noqa: E402
 from dm_control.suite import base  # noqa: E402
-from dm_control.utils import containers, rewards  # noqa: E402
+from dm_control.utils import containers  # noqa: E402
 
 from embodied.arena import KINDS, ArenaSpec, from_dict, load, parse_ascii  # noqa: E402
 from embodied.executors.mujoco.mjcf import arena_xml, cell_centre, robot_xml  # noqa: E402
@@ -106,18 +108,38 @@ class Physics(mujoco.Physics):
         """Bind the arena (cells, friction) and reset the energy meter."""
         self._spec = spec
         self._floor = FloorFriction(self.model.ptr, spec.truth["friction"], spec.cell_size)
+        self._goal_xy = [cell_centre(spec, g) for g in spec.goals]
+        m = self.model.ptr
+        self._wheel_dofs = [int(m.jnt_dofadr[m.joint(n).id]) for n in ("left_wheel", "right_wheel")]
+        self._goal_cache: tuple = (None, (0.0, 0.0))
         self._joules = 0.0
 
     def step(self, nstep: int = 1) -> None:
-        """Advance ``nstep`` physics steps, integrating actuator power at every one."""
-        dt = self.model.opt.timestep
-        for _ in range(nstep):
-            super().step()
-            self._joules += self.actuator_power() * dt
+        """Advance ``nstep`` physics steps, integrating actuator power at every one.
+
+        Steps as dm_control's legacy stepping does (finish the pending step with
+        ``mj_step2``, take the rest whole, end with ``mj_step1`` so positions are
+        current), reading |force x velocity| after each step's actuation.
+        """
+        m, d = self.model.ptr, self.data.ptr
+        force, velocity = d.actuator_force, d.actuator_velocity
+        legacy = getattr(self, "legacy_step", True)
+        with self.check_invalid_state():
+            joules = 0.0
+            if legacy:
+                _mj.mj_step2(m, d)
+                joules += abs(force[0] * velocity[0]) + abs(force[1] * velocity[1])
+            for _ in range(nstep - 1 if legacy else nstep):
+                _mj.mj_step(m, d)
+                joules += abs(force[0] * velocity[0]) + abs(force[1] * velocity[1])
+            if legacy:
+                _mj.mj_step1(m, d)
+        self._joules += float(joules) * m.opt.timestep
 
     def after_reset(self) -> None:
         super().after_reset()
         self._joules = 0.0     # (set before ``attach`` too: dm_control may reset while building)
+        self._goal_cache = (None, (0.0, 0.0))
 
     def free_render_contexts(self) -> None:
         """Free the OpenGL and MuJoCo render contexts now (rendering again makes new ones)."""
@@ -131,9 +153,12 @@ class Physics(mujoco.Physics):
 
     def robot_pose(self) -> np.ndarray:
         """x [m], y [m], yaw [rad] of the robot."""
-        x, y = self.data.qpos[0], self.data.qpos[1]
-        w, qx, qy, z = self.data.qpos[3:7]
-        return np.array([x, y, np.arctan2(2 * (w * z + qx * qy), 1 - 2 * (qy * qy + z * z))])
+        return np.array(self._pose())
+
+    def _pose(self) -> tuple[float, float, float]:
+        qpos = self.data.qpos
+        w, qx, qy, z = qpos[3], qpos[4], qpos[5], qpos[6]
+        return float(qpos[0]), float(qpos[1]), math.atan2(2 * (w * z + qx * qy), 1 - 2 * (qy * qy + z * z))
 
     def base_velocity(self) -> np.ndarray:
         """Forward speed [m/s] in the world plane (x, y) and yaw rate [rad/s]."""
@@ -141,13 +166,14 @@ class Physics(mujoco.Physics):
 
     def wheel_speeds(self) -> np.ndarray:
         """Left and right wheel angular speeds [rad/s]."""
-        return self.named.data.qvel[["left_wheel", "right_wheel"]].copy()
+        qvel = self.data.qvel
+        return np.array([qvel[self._wheel_dofs[0]], qvel[self._wheel_dofs[1]]])
 
     def cell(self) -> tuple[int, int]:
         """The grid cell (row, col) under the robot."""
         s = self._spec.cell_size
         h, w = self._spec.shape
-        x, y = self.data.qpos[0], self.data.qpos[1]
+        x, y = float(self.data.qpos[0]), float(self.data.qpos[1])
         return (min(max(int(h - y / s), 0), h - 1), min(max(int(x / s), 0), w - 1))
 
     def on_ice(self) -> bool:
@@ -156,7 +182,8 @@ class Physics(mujoco.Physics):
 
     def actuator_power(self) -> float:
         """Sum over the wheels of |force x velocity| [W]."""
-        return float(np.abs(self.data.actuator_force * self.data.actuator_velocity).sum())
+        f, v = self.data.actuator_force, self.data.actuator_velocity
+        return float(abs(f[0] * v[0]) + abs(f[1] * v[1]))
 
     def energy(self) -> float:
         """Actuator energy since the episode began [J]."""
@@ -164,11 +191,21 @@ class Physics(mujoco.Physics):
 
     def goal_vector(self) -> np.ndarray:
         """The nearest goal's centre relative to the robot, in the robot's frame [m]."""
-        x, y, yaw = self.robot_pose()
-        goals = [cell_centre(self._spec, g) for g in self._spec.goals]
-        gx, gy = min(goals, key=lambda g: (g[0] - x) ** 2 + (g[1] - y) ** 2)
-        c, s = np.cos(yaw), np.sin(yaw)
-        return np.array([c * (gx - x) + s * (gy - y), -s * (gx - x) + c * (gy - y)])
+        return np.array(self._goal())
+
+    def goal_distance(self) -> float:
+        """Distance from the robot to the nearest goal's centre [m]."""
+        return math.hypot(*self._goal())
+
+    def _goal(self) -> tuple[float, float]:
+        # Read three times per control step (observation, reward, termination): cached by sim time.
+        t = self.data.time
+        if self._goal_cache[0] != t:
+            x, y, yaw = self._pose()
+            gx, gy = min(self._goal_xy, key=lambda g: (g[0] - x) ** 2 + (g[1] - y) ** 2)
+            c, s = math.cos(yaw), math.sin(yaw)
+            self._goal_cache = (t, (c * (gx - x) + s * (gy - y), -s * (gx - x) + c * (gy - y)))
+        return self._goal_cache[1]
 
 
 class GridNav(base.Task):
@@ -190,6 +227,7 @@ class GridNav(base.Task):
         physics.after_reset()
         physics.update_floor()
         self._unseen = self._windows["fog"].copy()
+        self._last_cell = None
         super().initialize_episode(physics)
 
     def before_step(self, action, physics: Physics) -> None:
@@ -198,30 +236,33 @@ class GridNav(base.Task):
 
     def get_observation(self, physics: Physics) -> collections.OrderedDict:
         obs = collections.OrderedDict()
-        x, y, yaw = physics.robot_pose()
+        x, y, yaw = physics._pose()
         obs["position"] = np.array([x, y])
-        obs["heading"] = np.array([np.cos(yaw), np.sin(yaw)])
+        obs["heading"] = np.array([math.cos(yaw), math.sin(yaw)])
         obs["velocity"] = physics.base_velocity()
         obs["wheel_speeds"] = physics.wheel_speeds()
         obs["goal"] = physics.goal_vector()
         r, c = physics.cell()
         k = 2 * WINDOW_RADIUS + 1
-        # The robot sees the cells next to it (Chebyshev radius 1): their fog lifts for good.
-        self._unseen[r + WINDOW_RADIUS - 1:r + WINDOW_RADIUS + 2, c + WINDOW_RADIUS - 1:c + WINDOW_RADIUS + 2] = 0.0
+        if (r, c) != self._last_cell:
+            # The robot sees the cells next to it (Chebyshev radius 1): their fog lifts for good.
+            self._last_cell = (r, c)
+            self._unseen[r + WINDOW_RADIUS - 1:r + WINDOW_RADIUS + 2, c + WINDOW_RADIUS - 1:c + WINDOW_RADIUS + 2] = 0.0
         obs["terrain"] = self._windows["friction"][r:r + k, c:c + k].copy()
         obs["belief_cost"] = self._windows["cost"][r:r + k, c:c + k] + self._unseen[r:r + k, c:c + k]
         obs["energy"] = np.array([physics.energy()])
         return obs
 
     def get_reward(self, physics: Physics) -> float:
-        distance = float(np.linalg.norm(physics.goal_vector()))
-        close = rewards.tolerance(distance, bounds=(0.0, self._spec.cell_size / 2), margin=self._diag,
-                                  sigmoid="linear", value_at_margin=0.0)
+        # dm_control's rewards.tolerance(distance, bounds=(0, cell/2), margin=diagonal,
+        # sigmoid="linear", value_at_margin=0), written out (it is on every step's path).
+        excess = physics.goal_distance() - self._spec.cell_size / 2
+        close = 1.0 if excess <= 0 else max(0.0, 1.0 - excess / self._diag)
         thrift = 1.0 / (1.0 + physics.actuator_power() / POWER_SCALE)
-        return float(close * (0.8 + 0.2 * thrift))
+        return close * (0.8 + 0.2 * thrift)
 
     def get_termination(self, physics: Physics):
-        if np.linalg.norm(physics.goal_vector()) < self._spec.cell_size / 2:
+        if physics.goal_distance() < self._spec.cell_size / 2:
             return 0.0
         return None
 
