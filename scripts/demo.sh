@@ -8,3 +8,4 @@ embodied taxonomy --seeds "${DEMO_SEEDS:-3}" --physics grid --out "$out/taxonomy
 echo "traces written under $out/traces"
 embodied run --scenario metric_mismatch --physics mujoco --out "$out/ice" --force
 PYTHONPATH=. python scripts/path_svg.py "$out/ice" "$out/ice/path.svg"
+PYTHONPATH=. python scripts/task_demo.py --task reach_goal

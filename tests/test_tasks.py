@@ -125,3 +125,31 @@ def test_a_rendering_process_exits_cleanly():
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           env={**os.environ, "MUJOCO_GL": "osmesa"})
     assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
+
+
+@pytest.mark.parametrize("task,scenario", [("reach_goal", "clean_open"), ("ice_crossing", "metric_mismatch")])
+def test_planner_policy_drives_the_task_to_its_goal(task, scenario):
+    from embodied.governor import Governor
+    from tasks.policy import PlannerPolicy
+    spec, cfg = build(scenario)
+    env = tasks.load("grid_nav", task, task_kwargs={"random": 0})
+    policy = PlannerPolicy(spec, cfg, Governor.default())
+    ts = env.reset()
+    actions = []
+    while not ts.last():
+        action = policy(ts)
+        assert env.action_spec().minimum[0] <= action.min() and action.max() <= env.action_spec().maximum[0]
+        actions.append(action)
+        ts = env.step(action)
+    assert ts.discount == 0.0, "the episode ended at the goal, not the time limit"
+    assert len(policy.decisions) >= 10 and env.physics.energy() > 0
+    env.close()
+    # The same seed drives the same way.
+    env = tasks.load("grid_nav", task, task_kwargs={"random": 0})
+    policy = PlannerPolicy(spec, cfg, Governor.default())
+    ts = env.reset()
+    for expected in actions[:200]:
+        action = policy(ts)
+        np.testing.assert_array_equal(action, expected)
+        ts = env.step(action)
+    env.close()
