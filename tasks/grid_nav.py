@@ -215,6 +215,8 @@ class GridNav(base.Task):
         self._spec = spec
         self._windows = _terrain_layers(spec)
         self._diag = float(np.hypot(*spec.shape)) * spec.cell_size
+        self._unseen = self._windows["fog"].copy()      # (observation_spec may be asked before a reset)
+        self._last_cell = None
         super().__init__(random=random)
 
     def initialize_episode(self, physics: Physics) -> None:

@@ -153,3 +153,14 @@ def test_planner_policy_drives_the_task_to_its_goal(task, scenario):
         np.testing.assert_array_equal(action, expected)
         ts = env.step(action)
     env.close()
+
+
+@pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
+def test_gymnasium_env_checker_passes_through_shimmy(domain, task):
+    shimmy = pytest.importorskip("shimmy")
+    from gymnasium.utils.env_checker import check_env
+    dm_env_ = tasks.load(domain, task, task_kwargs=_kwargs(task))
+    env = shimmy.DmControlCompatibilityV0(dm_env_)
+    check_env(env, skip_render_check=True)
+    env.close()
+    dm_env_.close()
