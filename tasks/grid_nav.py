@@ -80,6 +80,25 @@ def fog(time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=None):
     return _environment(_scenario("clean_fog"), time_limit, random, environment_kwargs)
 
 
+@SUITE.add("phobia", "hard")
+def forage(time_limit=_DEFAULT_TIME_LIMIT * 2, random=None, environment_kwargs=None):
+    """The phobia rig: food past a wall, a poisonous meal that looks like food, and hunger.
+
+    Hunger rises by 0.02 per second and shrinks the reward. Eating the poison ends
+    the episode with reward 0 and lays aversive memory (+3 cost) on the last six
+    cells walked, which stays in the task's belief-cost window for later episodes.
+    """
+    spec = parse_ascii(_map_text("forage"), "forage")
+    env = _environment(spec, time_limit, random, environment_kwargs)
+    env.task.configure_forage(hunger_rate=0.02, poison_trail=6, memory_cost=3.0)
+    return env
+
+
+def _map_text(name: str) -> str:
+    from importlib import resources
+    return resources.files("embodied.scenarios").joinpath(f"maps/{name}.txt").read_text()
+
+
 @SUITE.add("custom")
 def from_arena(arena=None, time_limit=_DEFAULT_TIME_LIMIT, random=None, environment_kwargs=None):
     """Any arena: an ``ArenaSpec``, its JSON dict, ASCII map text, or a ``.txt``/``.json`` path."""
@@ -217,7 +236,17 @@ class GridNav(base.Task):
         self._diag = float(np.hypot(*spec.shape)) * spec.cell_size
         self._unseen = self._windows["fog"].copy()      # (observation_spec may be asked before a reset)
         self._last_cell = None
+        self._memory = np.zeros_like(self._windows["fog"])  # aversive memory, kept across episodes
+        self._poison = {tuple(int(v) for v in rc) for rc in np.argwhere(spec.kinds == KINDS["poison"])}
+        self.hunger_rate = 0.0          # per second of simulated time
+        self.poison_trail, self.memory_cost = 0, 0.0
+        self._trail: list[tuple[int, int]] = []
+        self._ate_poison = False
         super().__init__(random=random)
+
+    def configure_forage(self, hunger_rate: float, poison_trail: int, memory_cost: float) -> None:
+        """Hunger rate [1/s], cells of memory laid behind a poisonous meal, and their cost."""
+        self.hunger_rate, self.poison_trail, self.memory_cost = hunger_rate, poison_trail, memory_cost
 
     def initialize_episode(self, physics: Physics) -> None:
         """Start at the arena's start pose; a small random heading jitter (±3°) from ``random``."""
@@ -230,11 +259,26 @@ class GridNav(base.Task):
         physics.update_floor()
         self._unseen = self._windows["fog"].copy()
         self._last_cell = None
+        self._trail, self._ate_poison = [], False
+        self._track_cell(physics)
         super().initialize_episode(physics)
 
     def before_step(self, action, physics: Physics) -> None:
         physics.update_floor()
         super().before_step(action, physics)
+
+    def after_step(self, physics: Physics) -> None:
+        # Before reward and termination read it (control.Environment.step's order).
+        self._track_cell(physics)
+        super().after_step(physics)
+
+    def _track_cell(self, physics: Physics) -> None:
+        r, c = physics.cell()
+        if (r, c) != self._last_cell:
+            # The robot sees the cells next to it (Chebyshev radius 1): their fog lifts for good.
+            self._last_cell = (r, c)
+            self._unseen[r + WINDOW_RADIUS - 1:r + WINDOW_RADIUS + 2, c + WINDOW_RADIUS - 1:c + WINDOW_RADIUS + 2] = 0.0
+            self._enter(r, c)
 
     def get_observation(self, physics: Physics) -> collections.OrderedDict:
         obs = collections.OrderedDict()
@@ -246,14 +290,23 @@ class GridNav(base.Task):
         obs["goal"] = physics.goal_vector()
         r, c = physics.cell()
         k = 2 * WINDOW_RADIUS + 1
-        if (r, c) != self._last_cell:
-            # The robot sees the cells next to it (Chebyshev radius 1): their fog lifts for good.
-            self._last_cell = (r, c)
-            self._unseen[r + WINDOW_RADIUS - 1:r + WINDOW_RADIUS + 2, c + WINDOW_RADIUS - 1:c + WINDOW_RADIUS + 2] = 0.0
         obs["terrain"] = self._windows["friction"][r:r + k, c:c + k].copy()
-        obs["belief_cost"] = self._windows["cost"][r:r + k, c:c + k] + self._unseen[r:r + k, c:c + k]
+        obs["belief_cost"] = (self._windows["cost"][r:r + k, c:c + k] + self._unseen[r:r + k, c:c + k]
+                              + self._memory[r:r + k, c:c + k])
         obs["energy"] = np.array([physics.energy()])
+        obs["hunger"] = np.array([self._hunger(physics)])
         return obs
+
+    def _enter(self, r: int, c: int) -> None:
+        """The robot entered cell (r, c): remember the trail; a poisonous meal lays memory on it."""
+        self._trail = (self._trail + [(r, c)])[-max(self.poison_trail, 1):]
+        if (r, c) in self._poison and not self._ate_poison:
+            self._ate_poison = True
+            for tr, tc in self._trail[:-1]:
+                self._memory[tr + WINDOW_RADIUS, tc + WINDOW_RADIUS] += self.memory_cost
+
+    def _hunger(self, physics: Physics) -> float:
+        return min(1.0, self.hunger_rate * physics.data.time)
 
     def get_reward(self, physics: Physics) -> float:
         # dm_control's rewards.tolerance(distance, bounds=(0, cell/2), margin=diagonal,
@@ -261,10 +314,12 @@ class GridNav(base.Task):
         excess = physics.goal_distance() - self._spec.cell_size / 2
         close = 1.0 if excess <= 0 else max(0.0, 1.0 - excess / self._diag)
         thrift = 1.0 / (1.0 + physics.actuator_power() / POWER_SCALE)
-        return close * (0.8 + 0.2 * thrift)
+        if self._ate_poison:
+            return 0.0
+        return close * (0.8 + 0.2 * thrift) * (1.0 - 0.5 * self._hunger(physics))
 
     def get_termination(self, physics: Physics):
-        if physics.goal_distance() < self._spec.cell_size / 2:
+        if self._ate_poison or physics.goal_distance() < self._spec.cell_size / 2:
             return 0.0
         return None
 

@@ -164,3 +164,21 @@ def test_gymnasium_env_checker_passes_through_shimmy(domain, task):
     check_env(env, skip_render_check=True)
     env.close()
     dm_env_.close()
+
+
+def test_forage_poison_ends_the_meal_and_leaves_an_aversive_memory():
+    from embodied.agent import AgentConfig
+    from tasks.policy import PlannerPolicy
+    env = tasks.load("grid_nav", "forage", task_kwargs={"random": 0})
+    policy = PlannerPolicy(env.task._spec, AgentConfig())     # it cannot tell poison from food
+    costs = []
+    for _ in range(2):
+        ts = env.reset()
+        costs.append(ts.observation["belief_cost"].sum())
+        hunger0 = ts.observation["hunger"][0]
+        while not ts.last():
+            ts = env.step(policy(ts))
+        assert ts.discount == 0.0 and ts.reward == 0.0, "the poisonous meal ends the episode, unrewarded"
+        assert ts.observation["hunger"][0] > hunger0
+    assert costs[1] > costs[0], "the memory of the bad meal shows in the next episode's belief cost"
+    env.close()
