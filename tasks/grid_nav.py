@@ -143,13 +143,14 @@ class Physics(mujoco.Physics):
         m, d = self.model.ptr, self.data.ptr
         force, velocity = d.actuator_force, d.actuator_velocity
         legacy = getattr(self, "legacy_step", True)
+        mj_step = _mj.mj_step
         with self.check_invalid_state():
             joules = 0.0
             if legacy:
                 _mj.mj_step2(m, d)
                 joules += abs(force[0] * velocity[0]) + abs(force[1] * velocity[1])
             for _ in range(nstep - 1 if legacy else nstep):
-                _mj.mj_step(m, d)
+                mj_step(m, d)
                 joules += abs(force[0] * velocity[0]) + abs(force[1] * velocity[1])
             if legacy:
                 _mj.mj_step1(m, d)
