@@ -156,7 +156,10 @@ def test_planner_policy_drives_the_task_to_its_goal(task, scenario):
 
 
 @pytest.mark.parametrize("domain,task", tasks.ALL_TASKS)
+@pytest.mark.filterwarnings("ignore:.*(Box observation space|Box action spaces).*:UserWarning")
 def test_gymnasium_env_checker_passes_through_shimmy(domain, task):
+    # The checker's warnings about unbounded observation boxes and an action box not in
+    # [-1, 1] are about dm_control's spec conventions (README); anything else still shows.
     shimmy = pytest.importorskip("shimmy")
     from gymnasium.utils.env_checker import check_env
     dm_env_ = tasks.load(domain, task, task_kwargs=_kwargs(task))
