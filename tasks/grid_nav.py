@@ -21,7 +21,7 @@ from dm_control.suite import base  # noqa: E402
 from dm_control.utils import containers  # noqa: E402
 
 from embodied.arena import KINDS, ArenaSpec, from_dict, load, parse_ascii  # noqa: E402
-from embodied.executors.mujoco.mjcf import arena_xml, cell_centre, robot_xml  # noqa: E402
+from embodied.executors.mujoco.mjcf import arena_xml, cell_at, cell_centre, robot_xml  # noqa: E402
 from embodied.executors.mujoco.physics import FloorFriction  # noqa: E402
 from embodied.scenarios import build  # noqa: E402
 
@@ -181,7 +181,7 @@ class Physics(mujoco.Physics):
         return float(qpos[0]), float(qpos[1]), math.atan2(2 * (w * z + qx * qy), 1 - 2 * (qy * qy + z * z))
 
     def base_velocity(self) -> np.ndarray:
-        """Forward speed [m/s] in the world plane (x, y) and yaw rate [rad/s]."""
+        """World-plane velocity (x, y) [m/s] and yaw rate [rad/s] of the base."""
         return np.array([self.data.qvel[0], self.data.qvel[1], self.data.qvel[5]])
 
     def wheel_speeds(self) -> np.ndarray:
@@ -191,10 +191,7 @@ class Physics(mujoco.Physics):
 
     def cell(self) -> tuple[int, int]:
         """The grid cell (row, col) under the robot."""
-        s = self._spec.cell_size
-        h, w = self._spec.shape
-        x, y = float(self.data.qpos[0]), float(self.data.qpos[1])
-        return (min(max(int(h - y / s), 0), h - 1), min(max(int(x / s), 0), w - 1))
+        return cell_at(self._spec, float(self.data.qpos[0]), float(self.data.qpos[1]))
 
     def on_ice(self) -> bool:
         """Whether the robot stands on an ice tile."""

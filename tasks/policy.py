@@ -19,7 +19,7 @@ from embodied.arena import ArenaSpec
 from embodied.episode import distance_map
 from embodied.executors.mujoco.control import Gains, tracking_command, wheel_speeds
 from embodied.executors.mujoco.follow import RADIUS, TRACK, WHEEL_LIMIT
-from embodied.executors.mujoco.mjcf import cell_centre, heading_yaw
+from embodied.executors.mujoco.mjcf import cell_at, cell_centre, heading_yaw
 from embodied.executors.mujoco.trajectory import Limits, pass_velocity, rotation, segment
 from embodied.geometry import DELTAS, rotate_toward
 from embodied.governor import Governor
@@ -85,8 +85,7 @@ class PlannerPolicy:
         return True
 
     def _cell(self, x: float, y: float) -> tuple[int, int]:
-        s, (h, w) = self.spec.cell_size, self.spec.shape
-        return (min(max(int(h - y / s), 0), h - 1), min(max(int(x / s), 0), w - 1))
+        return cell_at(self.spec, x, y)
 
     def _next_action(self, x: float, y: float) -> None:
         agent = self.agent

@@ -49,7 +49,7 @@ from ..grid import StepResult
 from .control import Gains, tracking_command, wheel_speeds
 from .ekf import Localizer
 from .follow import RADIUS, TRACK, WHEEL_LIMIT, robot_pose
-from .mjcf import cell_centre, heading_yaw
+from .mjcf import cell_at, cell_centre, heading_yaw
 from .model import load_model, reset_to_start
 from .physics import DIVERGENCE, FloorFriction
 from .trajectory import Limits, pass_velocity, rotation, segment
@@ -219,11 +219,7 @@ class MujocoExecutor:
         return (r, c)
 
     def _cell_at(self, x: float, y: float) -> Cell:
-        s = self.spec.cell_size
-        h, w = self.spec.shape
-        r = min(max(int(h - y / s), 0), h - 1)
-        c = min(max(int(x / s), 0), w - 1)
-        return (r, c)
+        return cell_at(self.spec, x, y)
 
     def _move(self, target: Cell, direction: int, continues: bool, stat: dict) -> None:
         goal = cell_centre(self.spec, target)

@@ -53,6 +53,13 @@ def cell_centre(spec: ArenaSpec, cell: tuple[int, int]) -> tuple[float, float]:
     return ((cell[1] + 0.5) * s, (spec.shape[0] - cell[0] - 0.5) * s)
 
 
+def cell_at(spec: ArenaSpec, x: float, y: float) -> tuple[int, int]:
+    """The cell (row, col) under the world point (x, y) [m], clamped to the arena."""
+    s = spec.cell_size
+    h, w = spec.shape
+    return (min(max(int(h - y / s), 0), h - 1), min(max(int(x / s), 0), w - 1))
+
+
 def heading_yaw(h: int) -> float:
     """World yaw [rad] of a grid heading index (0 = north = +y)."""
     return math.pi / 2 - h * math.pi / 4
