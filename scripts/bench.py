@@ -37,7 +37,7 @@ What is measured (area ``mujoco``, the physical robot):
   ``tasks.load("grid_nav", "reach_goal")`` over those of a stock
   ``control.Environment`` on the same model with a minimal task (positions and
   velocities as observation, zero reward) and the same control step, timed in
-  alternation (target >= 0.9: our observation, reward, floor friction and
+  alternating slices of 100 steps (target >= 0.9: our observation, reward, floor friction and
   per-step energy cost at most 10% on top of dm_control). Bare ``mj_step`` on
   the same model is printed for scale.
 * ``episodes_per_s_1_worker`` / ``_2_workers`` and ``speedup_2_workers``: the
@@ -317,15 +317,23 @@ def dmc_figures(repeats: int, steps: int = 1500) -> dict[str, Any]:
                                 StockTask(random=0), time_limit=1e6, control_timestep=grid_nav._CONTROL_TIMESTEP)
     action = np.array([4.0, 5.0])                 # a gentle circle, inside the arena
 
-    def rate(env) -> float:
-        env.reset()
+    def timed(env, n: int) -> float:
         t0 = time.perf_counter()
-        for _ in range(steps):
+        for _ in range(n):
             env.step(action)
-        return steps / (time.perf_counter() - t0)
+        return time.perf_counter() - t0
 
-    rate(ours), rate(stock)                       # warm-up
-    pairs = [(rate(ours), rate(stock)) for _ in range(repeats)]
+    # This machine's speed drifts within seconds: alternate in short slices (100 steps each)
+    # so both loops see the same machine, and total each repeat over its slices.
+    ours.reset(), stock.reset()
+    timed(ours, 200), timed(stock, 200)           # warm-up
+    pairs = []
+    for _ in range(repeats):
+        t_ours = t_stock = 0.0
+        for _ in range(steps // 100):
+            t_ours += timed(ours, 100)
+            t_stock += timed(stock, 100)
+        pairs.append((steps / t_ours, steps / t_stock))
     m = stock.physics.model.ptr
     d = mujoco.MjData(m)
     n = steps * 10

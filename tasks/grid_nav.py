@@ -52,7 +52,9 @@ class Environment(control.Environment):
 def _environment(spec: ArenaSpec, time_limit: float, random, environment_kwargs) -> Environment:
     physics = Physics.from_xml_string(*get_model_and_assets(spec))
     physics.attach(spec)
-    kwargs = {"control_timestep": _CONTROL_TIMESTEP, **(environment_kwargs or {})}
+    kwargs = dict(environment_kwargs or {})
+    if "n_sub_steps" not in kwargs:
+        kwargs.setdefault("control_timestep", _CONTROL_TIMESTEP)
     return Environment(physics, GridNav(spec, random=random), time_limit=time_limit, **kwargs)
 
 
@@ -113,9 +115,9 @@ def to_spec(arena) -> ArenaSpec:
         return from_dict(arena, arena.get("name", "task_kwargs"))
     if isinstance(arena, (str, os.PathLike)):
         text = str(arena)
-        if "\n" in text:
-            return parse_ascii(text, "task_kwargs")
-        return load(text)
+        if os.path.exists(text) or text.endswith((".txt", ".json")):
+            return load(text)
+        return parse_ascii(text, "task_kwargs")
     raise ValueError(f"task_kwargs.arena: expected an ArenaSpec, a dict, ASCII map text or a file path, "
                      f"got {type(arena).__name__}")
 
@@ -128,10 +130,20 @@ class Physics(mujoco.Physics):
         self._spec = spec
         self._floor = FloorFriction(self.model.ptr, spec.truth["friction"], spec.cell_size)
         self._goal_xy = [cell_centre(spec, g) for g in spec.goals]
-        m = self.model.ptr
+        m, d = self.model.ptr, self.data.ptr
         self._wheel_dofs = [int(m.jnt_dofadr[m.joint(n).id]) for n in ("left_wheel", "right_wheel")]
+        # The raw MuJoCo structs and views the per-step loop reads (dm_control's accessors
+        # cost a microsecond each, ten times per control step).
+        self._raw = (m, d, d.actuator_force, d.actuator_velocity, float(m.opt.timestep))
         self._goal_cache: tuple = (None, (0.0, 0.0))
         self._joules = 0.0
+
+    def copy(self, share_model: bool = False) -> "Physics":
+        """A copy with the same arena bound and the energy so far."""
+        new = super().copy(share_model=share_model)
+        new.attach(self._spec)
+        new._joules = self._joules
+        return new
 
     def step(self, nstep: int = 1) -> None:
         """Advance ``nstep`` physics steps, integrating actuator power at every one.
@@ -140,8 +152,7 @@ class Physics(mujoco.Physics):
         ``mj_step2``, take the rest whole, end with ``mj_step1`` so positions are
         current), reading |force x velocity| after each step's actuation.
         """
-        m, d = self.model.ptr, self.data.ptr
-        force, velocity = d.actuator_force, d.actuator_velocity
+        m, d, force, velocity, timestep = self._raw
         legacy = getattr(self, "legacy_step", True)
         mj_step = _mj.mj_step
         with self.check_invalid_state():
@@ -154,7 +165,7 @@ class Physics(mujoco.Physics):
                 joules += abs(force[0] * velocity[0]) + abs(force[1] * velocity[1])
             if legacy:
                 _mj.mj_step1(m, d)
-        self._joules += float(joules) * m.opt.timestep
+        self._joules += float(joules) * timestep
 
     def after_reset(self) -> None:
         super().after_reset()
@@ -235,6 +246,7 @@ class GridNav(base.Task):
         self._unseen = self._windows["fog"].copy()      # (observation_spec may be asked before a reset)
         self._last_cell = None
         self._memory = np.zeros_like(self._windows["fog"])  # aversive memory, kept across episodes
+        self._belief_cost = self._windows["cost"] + self._unseen
         self._poison = {tuple(int(v) for v in rc) for rc in np.argwhere(spec.kinds == KINDS["poison"])}
         self.hunger_rate = 0.0          # per second of simulated time
         self.poison_trail, self.memory_cost = 0, 0.0
@@ -277,6 +289,8 @@ class GridNav(base.Task):
             self._last_cell = (r, c)
             self._unseen[r + WINDOW_RADIUS - 1:r + WINDOW_RADIUS + 2, c + WINDOW_RADIUS - 1:c + WINDOW_RADIUS + 2] = 0.0
             self._enter(r, c)
+            # Cost, fog and memory change only when the cell does: sum them here, not per step.
+            self._belief_cost = self._windows["cost"] + self._unseen + self._memory
 
     def get_observation(self, physics: Physics) -> collections.OrderedDict:
         obs = collections.OrderedDict()
@@ -289,18 +303,17 @@ class GridNav(base.Task):
         r, c = physics.cell()
         k = 2 * WINDOW_RADIUS + 1
         obs["terrain"] = self._windows["friction"][r:r + k, c:c + k].copy()
-        obs["belief_cost"] = (self._windows["cost"][r:r + k, c:c + k] + self._unseen[r:r + k, c:c + k]
-                              + self._memory[r:r + k, c:c + k])
+        obs["belief_cost"] = self._belief_cost[r:r + k, c:c + k].copy()
         obs["energy"] = np.array([physics.energy()])
         obs["hunger"] = np.array([self._hunger(physics)])
         return obs
 
     def _enter(self, r: int, c: int) -> None:
         """The robot entered cell (r, c): remember the trail; a poisonous meal lays memory on it."""
-        self._trail = (self._trail + [(r, c)])[-max(self.poison_trail, 1):]
+        self._trail = (self._trail + [(r, c)])[-(self.poison_trail + 1):]
         if (r, c) in self._poison and not self._ate_poison:
             self._ate_poison = True
-            for tr, tc in self._trail[:-1]:
+            for tr, tc in dict.fromkeys(self._trail[:-1]):      # each cell of the trail once
                 self._memory[tr + WINDOW_RADIUS, tc + WINDOW_RADIUS] += self.memory_cost
 
     def _hunger(self, physics: Physics) -> float:

@@ -62,7 +62,7 @@ class PlannerPolicy:
         x, y = (float(v) for v in obs["position"])
         yaw = math.atan2(float(obs["heading"][1]), float(obs["heading"][0]))
         if self.action is None or self._done(x, y, yaw):
-            self._next_action(x, y)
+            self._next_action(x, y, yaw)
         ref, duration, _, _ = self.action
         xr, yr, thr, v_ref, w_ref = ref(min(self.tau, duration))
         v, w = tracking_command((x, y, yaw), (xr, yr, thr), v_ref, w_ref, self.gains)
@@ -87,10 +87,14 @@ class PlannerPolicy:
     def _cell(self, x: float, y: float) -> tuple[int, int]:
         return cell_at(self.spec, x, y)
 
-    def _next_action(self, x: float, y: float) -> None:
+    def _next_action(self, x: float, y: float, yaw: float) -> None:
         agent = self.agent
         if self.action is not None:
             # The action just finished: tell the agent where the robot got to.
+            if self.action[3] is not None and self.elapsed >= self.action[1] + TIMEOUT_S:
+                # A turn that timed out: the heading is the one nearest the measured yaw.
+                self._heading = round((math.pi / 2 - yaw) / (math.pi / 4)) % 8
+                self.ref_yaw = heading_yaw(self._heading)
             pos = self._cell(x, y)
             moved = pos != agent.pos and self._last_direction == agent.heading
             agent.after_step(self._last_decision, pos, self._heading, moved, 0.0)

@@ -185,3 +185,29 @@ def test_forage_poison_ends_the_meal_and_leaves_an_aversive_memory():
         assert ts.observation["hunger"][0] > hunger0
     assert costs[1] > costs[0], "the memory of the bad meal shows in the next episode's belief cost"
     env.close()
+
+
+def test_reward_colouring_copies_and_environment_kwargs_work():
+    env = tasks.load("grid_nav", "reach_goal", task_kwargs={"random": 0}, visualize_reward=True)
+    env.reset()
+    env.step([5.0, 5.0])                                  # colours the robot by its reward
+    copy = env.physics.copy()
+    assert copy.cell() == env.physics.cell() and copy.energy() == env.physics.energy()
+    env.close()
+    env = tasks.load("grid_nav", "from_arena", task_kwargs={"arena": ">.F"}, environment_kwargs={"n_sub_steps": 5})
+    assert env.control_timestep() == pytest.approx(0.01)
+    env.close()
+
+
+def test_forage_memory_belongs_to_one_environment():
+    from embodied.agent import AgentConfig
+    from tasks.policy import PlannerPolicy
+    a = tasks.load("grid_nav", "forage", task_kwargs={"random": 0})
+    policy = PlannerPolicy(a.task._spec, AgentConfig())
+    ts = a.reset()
+    while not ts.last():
+        ts = a.step(policy(ts))
+    b = tasks.load("grid_nav", "forage", task_kwargs={"random": 0})
+    assert a.task._memory.sum() > 0 and b.task._memory.sum() == 0
+    a.close()
+    b.close()

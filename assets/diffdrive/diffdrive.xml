@@ -8,7 +8,7 @@
       <joint armature="0.002" damping="0.002"/>
       <geom contype="1" conaffinity="1" solref="0.01 1"/>
       <default class="chassis">
-        <geom type="box" mass="2.0" rgba="0.20 0.35 0.60 1"/>
+        <geom type="box" mass="2.0" material="self"/>
       </default>
       <default class="wheel">
         <joint type="hinge" axis="0 1 0"/>
@@ -25,6 +25,20 @@
       </default>
     </default>
   </default>
+
+  <asset>
+    <!-- dm_control's reward colouring (visualize_reward) blends "self" from its default
+         to its highlight; "effector" and "target" complete the set it expects. -->
+    <material name="self" rgba="0.20 0.35 0.60 1"/>
+    <material name="self_default" rgba="0.20 0.35 0.60 1"/>
+    <material name="self_highlight" rgba="0.20 0.70 0.30 1"/>
+    <material name="effector" rgba="0.10 0.10 0.10 1"/>
+    <material name="effector_default" rgba="0.10 0.10 0.10 1"/>
+    <material name="effector_highlight" rgba="0.10 0.10 0.10 1"/>
+    <material name="target" rgba="0.35 0.75 0.35 1"/>
+    <material name="target_default" rgba="0.35 0.75 0.35 1"/>
+    <material name="target_highlight" rgba="0.35 0.75 0.35 1"/>
+  </asset>
 
   <worldbody>
     <body name="base" pos="0 0 0.05" childclass="diffdrive">

@@ -50,8 +50,11 @@ class FloorFriction:
     def update(self, data: mujoco.MjData) -> None:
         s, h, w = self.cell_size, self.rows, self.cols
         gf = self.model.geom_friction
+        xpos = data.xpos
         for body, geom in self.pairs:
-            x, y = data.xpos[body][0], data.xpos[body][1]
-            r = min(max(int(h - y / s), 0), h - 1)
-            c = min(max(int(x / s), 0), w - 1)
-            gf[geom, 0] = self.friction[r][c]
+            p = xpos[body]
+            r = min(max(int(h - p[1] / s), 0), h - 1)
+            c = min(max(int(p[0] / s), 0), w - 1)
+            mu = self.friction[r][c]
+            if gf[geom, 0] != mu:
+                gf[geom, 0] = mu
