@@ -64,11 +64,9 @@ def make_record(t: int, decision, result, agent, dist: float, new_obs: int, reve
     """Build the trace record of one tick from the agent's decision and the executor's result."""
     ctx = decision.ctx
     chosen = ctx.proposal
-    plans = []
-    for c in ctx.candidates[:3]:
-        d = c.direction
-        plans.append({"first": None if d is None else NAMES[d], "cost": _num(c.plan.cost), "score": _num(c.score),
-                      "prefix": list(map(list, c.plan.cells[1:5]))})
+    plans = [{"first": None if c.direction is None else NAMES[c.direction], "cost": _num(c.plan.cost),
+              "score": _num(c.score), "prefix": [[a, b] for a, b in c.plan.cells[1:5]]}
+             for c in ctx.candidates[:3]]
     best = ctx.best()
     gap = None
     if ctx.local_first is not None and best is not None:
