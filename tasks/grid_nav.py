@@ -22,6 +22,7 @@ from dm_control.utils import containers  # noqa: E402
 
 from embodied.arena import KINDS, ArenaSpec, from_dict, load, parse_ascii  # noqa: E402
 from embodied.executors.mujoco.mjcf import arena_xml, cell_at, cell_centre, robot_xml  # noqa: E402
+from embodied.executors.mujoco.follow import robot_pose  # noqa: E402
 from embodied.executors.mujoco.physics import FloorFriction  # noqa: E402
 from embodied.scenarios import build  # noqa: E402
 
@@ -187,9 +188,7 @@ class Physics(mujoco.Physics):
         return np.array(self._pose())
 
     def _pose(self) -> tuple[float, float, float]:
-        qpos = self.data.qpos
-        w, qx, qy, z = qpos[3], qpos[4], qpos[5], qpos[6]
-        return float(qpos[0]), float(qpos[1]), math.atan2(2 * (w * z + qx * qy), 1 - 2 * (qy * qy + z * z))
+        return robot_pose(self._raw[1])
 
     def base_velocity(self) -> np.ndarray:
         """World-plane velocity (x, y) [m/s] and yaw rate [rad/s] of the base."""

@@ -20,7 +20,7 @@ from embodied.episode import distance_map
 from embodied.executors.mujoco.control import Gains, tracking_command, wheel_speeds
 from embodied.executors.mujoco.follow import RADIUS, TRACK, WHEEL_LIMIT
 from embodied.executors.mujoco.mjcf import cell_at, cell_centre, heading_yaw
-from embodied.executors.mujoco.trajectory import Limits, pass_velocity, rotation, segment
+from embodied.executors.mujoco.trajectory import Limits, hold_reference, move_reference, pass_velocity, turn_reference
 from embodied.geometry import DELTAS, rotate_toward
 from embodied.governor import Governor
 
@@ -119,31 +119,16 @@ class PlannerPolicy:
             self.action = self._move(cell_centre(self.spec, target), heading_yaw(d), decision.continues)
 
     def _hold(self):
-        x0, y0, yaw = self.ref_pos[0], self.ref_pos[1], self.ref_yaw
         self.ref_vel = (0.0, 0.0)
-        return (lambda tau: (x0, y0, yaw, 0.0, 0.0)), IDLE_S, None, None
+        return hold_reference(self.ref_pos, self.ref_yaw), IDLE_S, None, None
 
     def _turn(self, yaw1: float):
-        yaw0 = self.ref_yaw
-        yaw1 = yaw0 + math.atan2(math.sin(yaw1 - yaw0), math.cos(yaw1 - yaw0))
-        traj = rotation(yaw0, yaw1, self.limits)
-        x0, y0 = self.ref_pos
-        self.ref_yaw, self.ref_vel = yaw1, (0.0, 0.0)
-
-        def ref(tau):
-            p, v, _ = traj.at_time(tau)
-            return x0, y0, p[0], 0.0, v[0]
-
-        return ref, traj.duration, None, yaw1
+        ref, duration, target = turn_reference(self.ref_pos, self.ref_yaw, yaw1, self.limits)
+        self.ref_yaw, self.ref_vel = target, (0.0, 0.0)
+        return ref, duration, None, target
 
     def _move(self, goal, yaw: float, continues: bool):
         v1 = pass_velocity(self.ref_pos, goal, self.limits.pass_speed) if continues else (0.0, 0.0)
-        traj = segment(self.ref_pos, self.ref_vel, goal, v1, self.limits)
-        ux, uy = math.cos(yaw), math.sin(yaw)
+        ref, duration = move_reference(self.ref_pos, self.ref_vel, goal, yaw, v1, self.limits)
         self.ref_pos, self.ref_vel, self.ref_yaw = goal, v1, yaw
-
-        def ref(tau):
-            p, v, _ = traj.at_time(tau)
-            return p[0], p[1], yaw, v[0] * ux + v[1] * uy, 0.0
-
-        return ref, traj.duration, None if continues else goal, None
+        return ref, duration, None if continues else goal, None

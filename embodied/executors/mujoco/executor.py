@@ -52,7 +52,7 @@ from .follow import RADIUS, TRACK, WHEEL_LIMIT, robot_pose
 from .mjcf import cell_at, cell_centre, heading_yaw
 from .model import load_model, reset_to_start
 from .physics import DIVERGENCE, FloorFriction
-from .trajectory import Limits, pass_velocity, rotation, segment
+from .trajectory import Limits, hold_reference, move_reference, pass_velocity, rotation, segment, turn_reference
 
 Cell = tuple[int, int]
 
@@ -225,51 +225,25 @@ class MujocoExecutor:
         goal = cell_centre(self.spec, target)
         lim = self.settings.limits
         v1 = pass_velocity(self.ref_pos, goal, lim.pass_speed) if continues else (0.0, 0.0)
-        traj = segment(self.ref_pos, self.ref_vel, goal, v1, lim)
         yaw = heading_yaw(direction)
-        ux, uy = math.cos(yaw), math.sin(yaw)
-
-        def ref(tau: float):
-            p, v, _ = traj.at_time(tau)
-            return p[0], p[1], yaw, v[0] * ux + v[1] * uy, 0.0
-
-        self._track(ref, traj.duration, None if continues else goal, None, stat)
+        ref, duration = move_reference(self.ref_pos, self.ref_vel, goal, yaw, v1, lim)
+        self._track(ref, duration, None if continues else goal, None, stat)
         self.ref_pos, self.ref_vel, self.ref_yaw = goal, v1, yaw
 
     def _brake(self, stat: dict) -> None:
         """Stop a moving reference back at the cell centre it last passed."""
-        traj = segment(self.ref_pos, self.ref_vel, self.ref_pos, (0.0, 0.0), self.settings.limits)
-        yaw = self.ref_yaw
-        ux, uy = math.cos(yaw), math.sin(yaw)
-
-        def ref(tau: float):
-            p, v, _ = traj.at_time(tau)
-            return p[0], p[1], yaw, v[0] * ux + v[1] * uy, 0.0
-
-        self._track(ref, traj.duration, self.ref_pos, None, stat)
+        ref, duration = move_reference(self.ref_pos, self.ref_vel, self.ref_pos, self.ref_yaw, (0.0, 0.0),
+                                       self.settings.limits)
+        self._track(ref, duration, self.ref_pos, None, stat)
         self.ref_vel = (0.0, 0.0)
 
     def _turn(self, yaw1: float, stat: dict) -> None:
-        yaw0 = self.ref_yaw
-        yaw1 = yaw0 + _wrap(yaw1 - yaw0)
-        traj = rotation(yaw0, yaw1, self.settings.limits)
-        x0, y0 = self.ref_pos
-
-        def ref(tau: float):
-            p, v, _ = traj.at_time(tau)
-            return x0, y0, p[0], 0.0, v[0]
-
-        self._track(ref, traj.duration, None, yaw1, stat)
-        self.ref_yaw = _wrap(yaw1)
+        ref, duration, target = turn_reference(self.ref_pos, self.ref_yaw, yaw1, self.settings.limits)
+        self._track(ref, duration, None, target, stat)
+        self.ref_yaw = _wrap(target)
 
     def _hold(self, stat: dict) -> None:
-        x0, y0 = self.ref_pos
-        yaw = self.ref_yaw
-
-        def ref(tau: float):
-            return x0, y0, yaw, 0.0, 0.0
-
-        self._track(ref, self.settings.idle_s, None, None, stat, wait=False)
+        self._track(hold_reference(self.ref_pos, self.ref_yaw), self.settings.idle_s, None, None, stat, wait=False)
 
     # -------------------------------------------------------------- the loop
     def _track(self, ref, duration: float, stop_at, yaw_at, stat: dict, wait: bool = True) -> None:
@@ -335,9 +309,7 @@ class MujocoExecutor:
             self.clock += dt
             # Odometry: wheel encoders and an integrating gyro (angles turned this control
             # period; the gyro with white rate noise); then a position fix when one is due.
-            x, y = float(qpos[0]), float(qpos[1])
-            qw, qx, qy, qz = qpos[3:7]
-            yaw = math.atan2(2 * (qw * qz + qx * qy), 1 - 2 * (qy * qy + qz * qz))
+            x, y, yaw = robot_pose(d)
             turn, self._yaw = _wrap(yaw - self._yaw), yaw
             ds = RADIUS * ((qpos[jl] - al) + (qpos[jr] - ar)) / 2
             loc.odometry(float(ds), turn + self._gyro_noise() * dt)

@@ -9,10 +9,13 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from typing import Callable
 
 from ruckig import InputParameter, Result, Ruckig, Trajectory
 
 Point = tuple[float, float]
+#: A tracking reference: reference time [s] -> (x [m], y [m], yaw [rad], v [m/s], w [rad/s]).
+Reference = Callable[[float], tuple[float, float, float, float, float]]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -109,3 +112,37 @@ def _straight(a: Point, b: Point, c: Point) -> bool:
     v = (c[0] - b[0], c[1] - b[1])
     nu, nv = math.hypot(*u), math.hypot(*v)
     return nu > 0 and nv > 0 and abs(u[0] * v[0] + u[1] * v[1] - nu * nv) < 1e-9 * nu * nv
+
+
+def move_reference(start: Point, start_vel: Point, goal: Point, yaw: float, end_vel: Point,
+                   limits: Limits) -> tuple[Reference, float]:
+    """A straight move (or a brake, with ``goal == start``) along ``yaw``, and its duration [s];
+    the forward speed is the segment's velocity along the heading."""
+    traj = segment(start, start_vel, goal, end_vel, limits)
+    ux, uy = math.cos(yaw), math.sin(yaw)
+
+    def ref(tau: float):
+        p, v, _ = traj.at_time(tau)
+        return p[0], p[1], yaw, v[0] * ux + v[1] * uy, 0.0
+
+    return ref, traj.duration
+
+
+def turn_reference(at: Point, yaw0: float, yaw1: float, limits: Limits) -> tuple[Reference, float, float]:
+    """A turn in place at ``at`` the short way from ``yaw0`` toward ``yaw1``: the reference,
+    its duration [s], and the target yaw as reached from ``yaw0`` (unwrapped)."""
+    target = yaw0 + math.atan2(math.sin(yaw1 - yaw0), math.cos(yaw1 - yaw0))
+    traj = rotation(yaw0, target, limits)
+    x0, y0 = at
+
+    def ref(tau: float):
+        p, v, _ = traj.at_time(tau)
+        return x0, y0, p[0], 0.0, v[0]
+
+    return ref, traj.duration, target
+
+
+def hold_reference(at: Point, yaw: float) -> Reference:
+    """Stand still at ``at`` facing ``yaw``."""
+    x0, y0 = at
+    return lambda tau: (x0, y0, yaw, 0.0, 0.0)
